@@ -1,1 +1,21 @@
+//! bridgedyn: the dynamic response of orthotropic-plate highway bridges to
+//! moving sprung loads.
+//!
+//! The library wires the crates together: [`plate_modes`] for the plate's
+//! normal modes, and (in later modules) the static influence series and the
+//! Runge-Kutta-Nyström integration. The binary is a thin shell around
+//! [`run`].
 
+pub mod cli;
+pub mod commands;
+pub mod config;
+mod error;
+
+pub use error::{Error, exit};
+
+/// Runs one parsed command line, writing its report to `out`.
+pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
+    match &cli.command {
+        cli::Command::Modes(args) => commands::modes::run(args, out),
+    }
+}

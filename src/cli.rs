@@ -1,0 +1,83 @@
+//! Command-line arguments (clap derive). Validation into a
+//! [`crate::config::Scenario`] happens in the commands.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+const ABOUT: &str = "Dynamic response of highway bridges to moving vehicles.
+
+The bridge is an orthotropic plate simply supported at x = 0, a and free at
+y = ±b/2; the vehicle a sprung mass on a lane y = c. Configs are TOML in any
+consistent unit system (the paper uses kgf, m, s): frequencies come out in
+cycles per unit of time of that system, Hz when it is seconds.";
+
+const EXIT_CODES: &str = "Exit codes:
+  0  success
+  1  a `check` regression
+  2  usage or configuration error (the message names the key, value and range)
+  3  numerical failure (no root in a bracket, a verification that disagrees)";
+
+/// `bridgedyn`: the command line.
+#[derive(Debug, Parser)]
+#[command(name = "bridgedyn", version, about = ABOUT, after_help = EXIT_CODES)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The verbs.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The plate's natural frequencies and modes (Table 2 of the paper).
+    #[command(long_about = MODES_ABOUT, after_help = EXIT_CODES)]
+    Modes(ModesArgs),
+}
+
+const MODES_ABOUT: &str = "The plate's natural frequencies and modes (Table 2 of the paper).
+
+For every harmonic m in solver.m (default [1]) it finds the first solver.n
+(default 5) modes Y_mn(y) sin(m pi x / a), symmetric and antisymmetric in y,
+and prints them sorted by frequency:
+
+  m, n       harmonic along the span, rank within the harmonic
+  symmetry   symmetric or antisymmetric about the centre line
+  alpha      alpha_mn of the Appendix (nondimensional, per width b)
+  beta       beta_mn; negative values mean beta^2 < 0 (hyperbolic shape,
+             D1 > 0, below the beam frequency) and give -|beta|
+  lambda     rho p^2 a^4 / Dx (nondimensional)
+  omega      circular frequency p_mn, rad per unit of time of the config
+  frequency  p_mn / 2 pi, Hz when the config's time unit is the second";
+
+/// Options shared by every command that reads a config.
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    /// The case: a TOML file ([bridge] and [solver] tables).
+    #[arg(value_name = "CONFIG")]
+    pub config: PathBuf,
+
+    /// Override a config key: a dotted path and a TOML value, e.g.
+    /// `--set bridge.d1=0.3` or `--set solver.m=[1,3]`. Repeatable; applied in
+    /// order after the file.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `bridgedyn modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Print JSON, `{"modes": [{"m", "n", "symmetric", "alpha", "beta",
+    /// "beta_squared", "lambda", "omega", "frequency_hz"}, ...]}`, sorted by
+    /// frequency, instead of a table.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Check every root against an independent Rayleigh-Ritz discretisation
+    /// and report the relative difference of lambda; exit 3 if any exceeds
+    /// 1e-8.
+    #[arg(long)]
+    pub verify: bool,
+}

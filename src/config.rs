@@ -1,0 +1,469 @@
+//! Configuration: TOML files plus `--set KEY=VALUE` overrides, validated into a
+//! [`Scenario`].
+//!
+//! Parsing happens in two stages, as ripgrep's `LowArgs` → `HiArgs`: the raw
+//! TOML (every key optional, unknown keys rejected) and then the validated
+//! scenario, in which every physical value has been range-checked. Keys, units
+//! and defaults are listed in the README's configuration reference.
+
+use plate_modes::Plate;
+use serde::Deserialize;
+use std::path::Path;
+
+/// The largest harmonic number accepted in `solver.m`.
+pub const MAX_HARMONIC: i64 = 500;
+/// The largest number of modes per harmonic accepted in `solver.n`.
+pub const MAX_MODES_PER_HARMONIC: i64 = 200;
+
+/// Why a configuration was rejected.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read config file {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+
+    /// TOML syntax, an unknown key or a wrong type in the file.
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        path: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+
+    /// A `--set` override that is malformed, names an unknown key or has the
+    /// wrong type.
+    #[error("--set {assignment}: {message}")]
+    Override { assignment: String, message: String },
+
+    /// A required key is absent from both the file and the overrides.
+    #[error("{key} is missing: {meaning}")]
+    Missing {
+        key: &'static str,
+        meaning: &'static str,
+    },
+
+    /// A value outside its valid range.
+    #[error("{key} = {value}: {expected}")]
+    OutOfRange {
+        key: String,
+        value: String,
+        expected: String,
+    },
+}
+
+/// Either one value or a list, so that `m = 1` and `m = [1, 3]` both work.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum OneOrMany {
+    One(i64),
+    Many(Vec<i64>),
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConfig {
+    title: Option<String>,
+    bridge: Option<RawBridge>,
+    solver: Option<RawSolver>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBridge {
+    span: Option<f64>,
+    width: Option<f64>,
+    dx: Option<f64>,
+    dy: Option<f64>,
+    h: Option<f64>,
+    d1: Option<f64>,
+    rho: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSolver {
+    m: Option<OneOrMany>,
+    n: Option<i64>,
+}
+
+/// The bridge deck of `[bridge]`, in the config's own consistent units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeConfig {
+    /// `span`: `a`, between the simple supports.
+    pub span: f64,
+    /// `width`: `b`, between the free edges.
+    pub width: f64,
+    /// `dx`: `D_x`, longitudinal flexural rigidity.
+    pub dx: f64,
+    /// `dy`: `D_y`, transverse flexural rigidity.
+    pub dy: f64,
+    /// `h`: `H = D_1 + 2 D_xy`, effective torsional rigidity.
+    pub h: f64,
+    /// `d1`: `D_1`, coupling rigidity (default 0, the paper's `ν = 0`).
+    pub d1: f64,
+    /// `rho`: `ρ`, mass per unit area.
+    pub rho: f64,
+}
+
+/// The mode set of `[solver]`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SolverConfig {
+    /// `m`: harmonics along the span (default `[1]`), distinct, ascending.
+    pub harmonics: Vec<u32>,
+    /// `n`: modes per harmonic, by frequency (default 5).
+    pub modes_per_harmonic: u32,
+}
+
+/// A validated configuration.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// `title`: a free-text name of the case, used in reports.
+    pub title: Option<String>,
+    /// `[bridge]`.
+    pub bridge: BridgeConfig,
+    /// The plate built from `[bridge]`.
+    pub plate: Plate,
+    /// `[solver]`.
+    pub solver: SolverConfig,
+}
+
+/// Reads `path`, applies the `--set` overrides in order, and validates.
+pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ConfigError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        path: shown.clone(),
+        source,
+    })?;
+    parse(&text, &shown, overrides)
+}
+
+/// Parses config text (named `origin` in messages), applies the overrides and
+/// validates.
+pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Scenario, ConfigError> {
+    let at = |e: toml::de::Error| located(text, origin, &e);
+    // The file alone first, so that its errors carry a line and column.
+    let mut table: toml::Table = toml::from_str(text).map_err(at)?;
+    let mut raw: RawConfig = toml::from_str(text).map_err(at)?;
+    for assignment in overrides {
+        apply_override(&mut table, assignment)?;
+        raw = table
+            .clone()
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Override {
+                assignment: assignment.clone(),
+                message: e.message().trim().to_string(),
+            })?;
+    }
+    validate(raw)
+}
+
+/// `origin:line:column: message` for a TOML error.
+fn located(text: &str, origin: &str, error: &toml::de::Error) -> ConfigError {
+    let (line, column) = match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            (line, column)
+        }
+        None => (1, 1),
+    };
+    ConfigError::Parse {
+        path: origin.to_string(),
+        line,
+        column,
+        message: error.message().trim().to_string(),
+    }
+}
+
+/// Applies `KEY=VALUE`, where KEY is a dotted path and VALUE a TOML value. A
+/// bare word that is not valid TOML (`plate`) is taken as a string.
+fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), ConfigError> {
+    let fail = |message: String| ConfigError::Override {
+        assignment: assignment.to_string(),
+        message,
+    };
+    let (key, value_text) = assignment
+        .split_once('=')
+        .ok_or_else(|| fail("expected KEY=VALUE, e.g. bridge.d1=0.3".into()))?;
+    let key = key.trim();
+    let value_text = value_text.trim();
+    let path: Vec<&str> = key.split('.').map(str::trim).collect();
+    if key.is_empty() || path.iter().any(|part| part.is_empty()) {
+        return Err(fail(format!("`{key}` is not a dotted key path")));
+    }
+    if value_text.is_empty() {
+        return Err(fail(format!("no value given for {key}")));
+    }
+    let value = parse_value(value_text).ok_or_else(|| {
+        fail(format!(
+            "`{value_text}` is not a TOML value (numbers as 0.3, strings as \"text\", lists as [1, 2])"
+        ))
+    })?;
+    let (leaf, parents) = path.split_last().expect("path is not empty");
+    let mut node = table;
+    for (depth, part) in parents.iter().enumerate() {
+        let entry = node
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        node = match entry {
+            toml::Value::Table(t) => t,
+            _ => {
+                return Err(fail(format!(
+                    "{} is a value, not a table",
+                    path[..=depth].join(".")
+                )));
+            }
+        };
+    }
+    node.insert(leaf.to_string(), value);
+    Ok(())
+}
+
+fn parse_value(text: &str) -> Option<toml::Value> {
+    if text.contains('\n') {
+        return None;
+    }
+    let wrapped = format!("value = {text}");
+    if let Ok(mut t) = toml::from_str::<toml::Table>(&wrapped) {
+        return t.remove("value");
+    }
+    let bare = text
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        && text.starts_with(|c: char| c.is_ascii_alphabetic());
+    bare.then(|| toml::Value::String(text.to_string()))
+}
+
+fn out_of_range(
+    key: &str,
+    value: impl std::fmt::Display,
+    expected: impl Into<String>,
+) -> ConfigError {
+    ConfigError::OutOfRange {
+        key: key.to_string(),
+        value: value.to_string(),
+        expected: expected.into(),
+    }
+}
+
+fn positive(
+    key: &'static str,
+    meaning: &'static str,
+    value: Option<f64>,
+) -> Result<f64, ConfigError> {
+    let value = value.ok_or(ConfigError::Missing { key, meaning })?;
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(out_of_range(key, value, "must be a positive finite number"))
+    }
+}
+
+fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
+    let bridge = raw.bridge.unwrap_or_default();
+    let span = positive(
+        "bridge.span",
+        "the span a between the supports",
+        bridge.span,
+    )?;
+    let width = positive(
+        "bridge.width",
+        "the width b between the free edges",
+        bridge.width,
+    )?;
+    let dx = positive(
+        "bridge.dx",
+        "the longitudinal flexural rigidity Dx",
+        bridge.dx,
+    )?;
+    let dy = positive(
+        "bridge.dy",
+        "the transverse flexural rigidity Dy",
+        bridge.dy,
+    )?;
+    let h = positive(
+        "bridge.h",
+        "the torsional rigidity H = D1 + 2 Dxy",
+        bridge.h,
+    )?;
+    let rho = positive("bridge.rho", "the mass per unit area rho", bridge.rho)?;
+    let d1 = bridge.d1.unwrap_or(0.0);
+    if !(d1.is_finite() && d1 >= 0.0) {
+        return Err(out_of_range(
+            "bridge.d1",
+            d1,
+            "must be a finite number >= 0",
+        ));
+    }
+    if d1 >= h {
+        return Err(out_of_range(
+            "bridge.d1",
+            d1,
+            format!(
+                "must be below bridge.h = {h}, so that the torsional rigidity Dxy = (h - d1)/2 is positive"
+            ),
+        ));
+    }
+    let limit = (dx * dy).sqrt();
+    if d1 >= limit {
+        return Err(out_of_range(
+            "bridge.d1",
+            d1,
+            format!("must be below sqrt(dx*dy) = {limit}, for a positive definite strain energy"),
+        ));
+    }
+    let bridge = BridgeConfig {
+        span,
+        width,
+        dx,
+        dy,
+        h,
+        d1,
+        rho,
+    };
+    let plate =
+        Plate::new(span, width, dx, dy, h, d1, rho).map_err(|e| ConfigError::OutOfRange {
+            key: "bridge".into(),
+            value: "(table)".into(),
+            expected: e.to_string(),
+        })?;
+
+    let solver = raw.solver.unwrap_or_default();
+    let listed = match solver.m {
+        None => vec![1],
+        Some(OneOrMany::One(m)) => vec![m],
+        Some(OneOrMany::Many(ms)) => ms,
+    };
+    if listed.is_empty() {
+        return Err(out_of_range(
+            "solver.m",
+            "[]",
+            "must list at least one harmonic",
+        ));
+    }
+    let mut harmonics = Vec::with_capacity(listed.len());
+    for &m in &listed {
+        if !(1..=MAX_HARMONIC).contains(&m) {
+            return Err(out_of_range(
+                "solver.m",
+                m,
+                format!("each harmonic must be an integer from 1 to {MAX_HARMONIC}"),
+            ));
+        }
+        harmonics.push(m as u32);
+    }
+    harmonics.sort_unstable();
+    if let Some(pair) = harmonics.windows(2).find(|w| w[0] == w[1]) {
+        return Err(out_of_range(
+            "solver.m",
+            pair[0],
+            "lists this harmonic twice",
+        ));
+    }
+    let n = solver.n.unwrap_or(5);
+    if !(1..=MAX_MODES_PER_HARMONIC).contains(&n) {
+        return Err(out_of_range(
+            "solver.n",
+            n,
+            format!("must be an integer from 1 to {MAX_MODES_PER_HARMONIC}"),
+        ));
+    }
+    Ok(Scenario {
+        title: raw.title,
+        bridge,
+        plate,
+        solver: SolverConfig {
+            harmonics,
+            modes_per_harmonic: n as u32,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str =
+        "[bridge]\nspan = 5.0\nwidth = 5.0\ndx = 6.25e6\ndy = 6.25e6\nh = 6.25e6\nrho = 60.0\n";
+
+    fn parse_with(overrides: &[&str]) -> Result<Scenario, ConfigError> {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        parse(BASE, "base.toml", &o)
+    }
+
+    #[test]
+    fn defaults_are_the_papers_mode_set() {
+        let s = parse_with(&[]).unwrap();
+        assert_eq!(s.solver.harmonics, vec![1]);
+        assert_eq!(s.solver.modes_per_harmonic, 5);
+        assert_eq!(s.bridge.d1, 0.0);
+    }
+
+    #[test]
+    fn override_replaces_and_adds_keys() {
+        let s = parse_with(&["bridge.d1=0.3", "solver.m=[3, 1]", "title=slab"]).unwrap();
+        assert_eq!(s.bridge.d1, 0.3);
+        assert_eq!(s.solver.harmonics, vec![1, 3]);
+        assert_eq!(s.title.as_deref(), Some("slab"));
+    }
+
+    #[test]
+    fn unknown_key_in_file_names_key_and_position() {
+        let text = format!("{BASE}depth = 0.3\n");
+        let err = parse(&text, "f.toml", &[]).unwrap_err().to_string();
+        assert!(err.starts_with("f.toml:8:1:"), "{err}");
+        assert!(err.contains("depth"), "{err}");
+    }
+
+    #[test]
+    fn syntax_error_has_line_and_column() {
+        let text = "[bridge]\nspan = = 5\n";
+        let err = parse(text, "f.toml", &[]).unwrap_err().to_string();
+        assert!(err.starts_with("f.toml:2:"), "{err}");
+    }
+
+    #[test]
+    fn bad_override_names_its_key() {
+        for bad in [
+            "bridge.depth=1",
+            "bridge.dx=\"stiff\"",
+            "bridge.dx",
+            "bridge..dx=1",
+            "bridge.dx=[1,",
+        ] {
+            let err = parse_with(&[bad]).unwrap_err().to_string();
+            assert!(err.starts_with(&format!("--set {bad}:")), "{err}");
+        }
+    }
+
+    #[test]
+    fn out_of_range_names_key_value_and_range() {
+        let err = parse_with(&["bridge.dx=-1"]).unwrap_err().to_string();
+        assert_eq!(err, "bridge.dx = -1: must be a positive finite number");
+        let err = parse_with(&["bridge.d1=7e6"]).unwrap_err().to_string();
+        assert!(
+            err.starts_with("bridge.d1 = 7000000: must be below bridge.h"),
+            "{err}"
+        );
+        let err = parse_with(&["solver.n=0"]).unwrap_err().to_string();
+        assert!(
+            err.contains("solver.n = 0") && err.contains("from 1 to"),
+            "{err}"
+        );
+        let err = parse_with(&["solver.m=[1, 1]"]).unwrap_err().to_string();
+        assert!(err.contains("twice"), "{err}");
+    }
+
+    #[test]
+    fn missing_key_is_named() {
+        let err = parse("[bridge]\nspan = 1.0\n", "f.toml", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("bridge.width is missing"), "{err}");
+    }
+}

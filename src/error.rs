@@ -1,0 +1,61 @@
+//! Errors of the `bridgedyn` library and the exit codes they map to.
+
+use crate::config::ConfigError;
+use plate_modes::ModeError;
+
+/// Exit codes, documented in the README and in `bridgedyn --help`.
+pub mod exit {
+    /// Success.
+    pub const SUCCESS: u8 = 0;
+    /// A `check` regression (reserved for the `check` command).
+    pub const REGRESSION: u8 = 1;
+    /// A usage or configuration error.
+    pub const USAGE: u8 = 2;
+    /// A numerical failure: no root in a bracket, a check that disagrees, a
+    /// series or step that does not converge.
+    pub const NUMERICAL: u8 = 3;
+}
+
+/// Everything a command can fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The configuration could not be read or is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+
+    /// The mode solver failed.
+    #[error("mode solver: {0}")]
+    Modes(#[from] ModeError),
+
+    /// `modes --verify` found the exact roots and the Rayleigh-Ritz
+    /// discretisation in disagreement.
+    #[error(
+        "verification failed: the exact and Rayleigh-Ritz frequency parameters differ by \
+         {worst:.3e} (relative) at m = {m}, n = {n}; the tolerance is {tolerance:.0e}"
+    )]
+    VerificationFailed {
+        m: u32,
+        n: u32,
+        worst: f64,
+        tolerance: f64,
+    },
+
+    /// Writing the output failed.
+    #[error("cannot write {what}: {source}")]
+    Output {
+        what: String,
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Config(_) | Self::Output { .. } => exit::USAGE,
+            Self::Modes(ModeError::NoRootInBracket { .. } | ModeError::RitzFailed { .. })
+            | Self::VerificationFailed { .. } => exit::NUMERICAL,
+            Self::Modes(_) => exit::USAGE,
+        }
+    }
+}
