@@ -155,7 +155,7 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Scenario,
             .try_into()
             .map_err(|e: toml::de::Error| ConfigError::Override {
                 assignment: assignment.clone(),
-                message: e.message().trim().to_string(),
+                message: friendly(e.message()),
             })?;
     }
     validate(raw)
@@ -172,12 +172,29 @@ fn located(text: &str, origin: &str, error: &toml::de::Error) -> ConfigError {
         }
         None => (1, 1),
     };
+    let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
+    let mut message = friendly(error.message());
+    if !source_line.is_empty() {
+        message = format!("{message} (in `{source_line}`)");
+    }
     ConfigError::Parse {
         path: origin.to_string(),
         line,
         column,
-        message: error.message().trim().to_string(),
+        message,
     }
+}
+
+/// serde's wording in terms a config author uses.
+fn friendly(message: &str) -> String {
+    message
+        .trim()
+        .replace("expected f64", "expected a number")
+        .replace("expected i64", "expected an integer")
+        .replace(
+            "data did not match any variant of untagged enum OneOrMany",
+            "expected an integer or a list of integers, e.g. [1, 3]",
+        )
 }
 
 /// Applies `KEY=VALUE`, where KEY is a dotted path and VALUE a TOML value. A

@@ -129,7 +129,7 @@ fn check_verification(rows: &[ModeRow]) -> Result<(), Error> {
         .filter_map(|r| r.ritz_relative_difference.map(|d| (d, r)))
         .max_by(|a, b| a.0.total_cmp(&b.0));
     match worst {
-        Some((difference, row)) if !(difference <= VERIFY_TOLERANCE) => {
+        Some((difference, row)) if difference.is_nan() || difference > VERIFY_TOLERANCE => {
             Err(Error::VerificationFailed {
                 m: row.m,
                 n: row.n,
@@ -152,7 +152,7 @@ fn write_table(
     writeln!(out, "# {title}")?;
     writeln!(
         out,
-        "# a = {}, b = {}, Dx = {:e}, Dy = {:e}, H = {:e}, D1 = {:e}, rho = {}",
+        "# a = {}, b = {}, Dx = {}, Dy = {}, H = {}, D1 = {}, rho = {}",
         b.span, b.width, b.dx, b.dy, b.h, b.d1, b.rho
     )?;
     let verify = rows.iter().any(|r| r.ritz_lambda.is_some());

@@ -127,7 +127,7 @@ pub fn modes(plate: &Plate, m: u32, count: usize) -> Result<Vec<Mode>, ModeError
     // antisymmetric roots, odd j the symmetric ones (see `equation`).
     let mut j = 0_u32;
     while found.len() < count {
-        let parity = if j % 2 == 0 {
+        let parity = if j.is_multiple_of(2) {
             Parity::Antisymmetric
         } else {
             Parity::Symmetric
