@@ -1,6 +1,6 @@
 //! Free-vibration modes of an orthotropic plate simply supported at `x = 0, a`
-//! and free at `y = ±b/2`: the Appendix of the seed paper (Jagadish-type
-//! orthotropic bridge deck), solved exactly per harmonic.
+//! and free at `y = ±b/2`: the Appendix of the seed paper, solved exactly per
+//! harmonic.
 //!
 //! A mode is `W = Y_mn(y) sin(mπx/a)` with circular frequency `p_mn`. For each
 //! harmonic `m` the crate finds the roots of the Appendix's characteristic

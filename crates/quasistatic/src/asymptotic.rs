@@ -1,0 +1,67 @@
+//! Closed-form sums that carry the slowly converging part of the Lévy series.
+//!
+//! Far from every edge the strip response of harmonic `m` tends to that of a
+//! beam strip, `u_m → c / (d κ_m⁴)` (and likewise for moments, `∝ 1/κ_m²`),
+//! with the corrections decaying like `e^{-γ κ_m}`. Subtracting `c/m^p` times
+//! the load's x-factor from every term and adding back its sum in closed form
+//! leaves an exponentially convergent series (Kummer's transformation). With
+//! `θ₀ = πx₀/a`, `θ = πx/a`, `ε = πe/a`,
+//!
+//! $$ \sum_m \frac{\sin mθ_0 \sin mθ\, \mathrm{sinc}\, mε}{m^p} =
+//!    \frac{1}{4ε}\big[S_{p+1}(ε + θ_0 - θ) + S_{p+1}(ε - θ_0 + θ)
+//!    - S_{p+1}(ε + θ_0 + θ) - S_{p+1}(ε - θ_0 - θ)\big], $$
+//!
+//! with the Clausen-type sums `S_3(φ) = Σ sin mφ / m³` and
+//! `S_5(φ) = Σ sin mφ / m⁵`, polynomials on `[0, 2π]` (Bernoulli polynomials;
+//! Abramowitz & Stegun 23.1.18, or Gradshteyn & Ryzhik 1.443). For a point
+//! load (`ε = 0`) the sum is `½[C_p(θ₀ - θ) - C_p(θ₀ + θ)]` with
+//! `C_p(φ) = Σ cos mφ / m^p`.
+
+use std::f64::consts::PI;
+
+/// `φ` reduced to `[0, 2π)`.
+fn reduce(phi: f64) -> f64 {
+    phi.rem_euclid(2.0 * PI)
+}
+
+/// `Σ_{m>=1} sin(mφ)/m³ = π²φ/6 - πφ²/4 + φ³/12` on `[0, 2π]`.
+pub fn sine_sum_3(phi: f64) -> f64 {
+    let t = reduce(phi);
+    t * (PI * PI / 6.0 + t * (-PI / 4.0 + t / 12.0))
+}
+
+/// `Σ_{m>=1} sin(mφ)/m⁵ = π⁴φ/90 - π²φ³/36 + πφ⁴/48 - φ⁵/240` on `[0, 2π]`.
+pub fn sine_sum_5(phi: f64) -> f64 {
+    let t = reduce(phi);
+    let t2 = t * t;
+    t * (PI.powi(4) / 90.0 + t2 * (-PI * PI / 36.0 + t * (PI / 48.0 - t / 240.0)))
+}
+
+/// `Σ_{m>=1} cos(mφ)/m² = π²/6 - πφ/2 + φ²/4` on `[0, 2π]`.
+pub fn cosine_sum_2(phi: f64) -> f64 {
+    let t = reduce(phi);
+    PI * PI / 6.0 + t * (-PI / 2.0 + t / 4.0)
+}
+
+/// `Σ_{m>=1} cos(mφ)/m⁴ = π⁴/90 - π²φ²/12 + πφ³/12 - φ⁴/48` on `[0, 2π]`.
+pub fn cosine_sum_4(phi: f64) -> f64 {
+    let t = reduce(phi);
+    PI.powi(4) / 90.0 + t * t * (-PI * PI / 12.0 + t * (PI / 12.0 - t / 48.0))
+}
+
+/// Below this `ε` the patch is summed as a point load; the relative error is
+/// `O(ε²)`, under `1e-12`.
+const POINT_LOAD_EPSILON: f64 = 1e-6;
+
+/// `Σ_m sin(mθ₀) sin(mθ) sinc(mε) / m^p` for `p = 2` or `4`.
+pub fn beam_strip_sum(p: u32, theta0: f64, theta: f64, epsilon: f64) -> f64 {
+    if epsilon < POINT_LOAD_EPSILON {
+        let c = if p == 2 { cosine_sum_2 } else { cosine_sum_4 };
+        return 0.5 * (c(theta0 - theta) - c(theta0 + theta));
+    }
+    let s = if p == 2 { sine_sum_3 } else { sine_sum_5 };
+    (s(epsilon + theta0 - theta) + s(epsilon - theta0 + theta)
+        - s(epsilon + theta0 + theta)
+        - s(epsilon - theta0 - theta))
+        / (4.0 * epsilon)
+}

@@ -1,0 +1,446 @@
+//! The influence series against physical identities, closed forms and the
+//! independent double modal series of `plate-modes`.
+
+use plate_modes::{Plate, modes, ritz::gauss_legendre};
+use quasistatic::levy::{Ratios, StripOperator};
+use quasistatic::{
+    InfluenceTable, Patch, Point, PointLines, Quantity, SeriesParams, asymptotic, influence_lines,
+    static_extreme,
+};
+use std::f64::consts::PI;
+
+/// Plates covering the three root regimes of the y-equation (`H²` above,
+/// equal to and below `Dx Dy`), with and without `D1`.
+fn plates() -> Vec<(&'static str, Plate)> {
+    vec![
+        (
+            "beam-and-slab (complex roots)",
+            Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap(),
+        ),
+        (
+            "isotropic nu = 0.3 (repeated roots)",
+            Plate::new(5.0, 5.0, 1.0, 1.0, 1.0, 0.3, 1.0).unwrap(),
+        ),
+        (
+            "slab nu = 0 (repeated roots)",
+            Plate::new(5.0, 5.0, 6.25e6, 6.25e6, 6.25e6, 0.0, 60.0).unwrap(),
+        ),
+        (
+            "torsion-stiff (distinct real roots)",
+            Plate::new(1.0, 1.5, 2.0, 1.0, 3.0, 0.2, 1.0).unwrap(),
+        ),
+        (
+            "soft-x orthotropic (distinct real roots)",
+            Plate::new(1.0, 2.0, 0.01, 1.0, 0.05, 0.009, 1.0).unwrap(),
+        ),
+    ]
+}
+
+fn lines(
+    plate: &Plate,
+    lane: f64,
+    half_side: f64,
+    points: &[Point],
+    params: &SeriesParams,
+) -> Vec<PointLines> {
+    influence_lines(plate, &Patch { lane, half_side }, points, params).unwrap()
+}
+
+/// Maxwell-Betti: the deflection at A under a point load at B equals the
+/// deflection at B under the same load at A.
+#[test]
+fn maxwell_betti_reciprocity() {
+    let pairs = [
+        ((0.3, 0.2), (0.62, -0.35)),
+        ((0.5, 0.45), (0.2, -0.1)),
+        ((0.15, -0.4), (0.8, 0.37)),
+    ];
+    for (name, plate) in plates() {
+        for ((xa, ya), (xb, yb)) in pairs {
+            let params = SeriesParams::default();
+            let at_a = lines(&plate, yb, 0.0, &[Point { x: xa, y: ya }], &params)[0]
+                .deflection
+                .eval(xb);
+            let at_b = lines(&plate, ya, 0.0, &[Point { x: xb, y: yb }], &params)[0]
+                .deflection
+                .eval(xa);
+            let rel = (at_a - at_b).abs() / at_a.abs();
+            assert!(
+                rel <= 1e-10,
+                "{name}: δ(A; B) = {at_a:e}, δ(B; A) = {at_b:e}, rel {rel:e}"
+            );
+        }
+    }
+}
+
+/// Composite Gauss-Legendre nodes and weights over `[-1/2, 1/2]`, with panel
+/// ends at the patch edges, where the integrand's fourth derivative jumps.
+fn width_quadrature(lane: f64, w: f64, panels: usize) -> (Vec<f64>, Vec<f64>) {
+    let (x, wt) = gauss_legendre(10);
+    let mut breaks = vec![-0.5, lane - w, lane + w, 0.5];
+    breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-14);
+    let (mut nodes, mut weights) = (Vec::new(), Vec::new());
+    for seg in breaks.windows(2) {
+        for p in 0..panels {
+            let lo = seg[0] + (seg[1] - seg[0]) * p as f64 / panels as f64;
+            let hi = seg[0] + (seg[1] - seg[0]) * (p + 1) as f64 / panels as f64;
+            for (xi, wi) in x.iter().zip(&wt) {
+                nodes.push(0.5 * (lo + hi) + 0.5 * (hi - lo) * xi);
+                weights.push(0.5 * (hi - lo) * wi);
+            }
+        }
+    }
+    (nodes, weights)
+}
+
+/// Equilibrium of the midspan section: `∫ M_x(a/2, y) dy = P (a - e)/4`, the
+/// beam moment under the patch, whatever the plate.
+#[test]
+fn moment_integral_equals_beam_moment() {
+    let params = SeriesParams {
+        tolerance: 1e-9,
+        max_terms: 200_000,
+    };
+    for (name, plate) in plates() {
+        let a_over_b = plate.span() / plate.width();
+        for lane in [0.0, 0.3] {
+            let e = 0.025;
+            let w = e * a_over_b;
+            if lane + w > 0.5 {
+                continue;
+            }
+            let (etas, weights) = width_quadrature(lane, w, 6);
+            let points: Vec<Point> = etas.iter().map(|&y| Point { x: 0.5, y }).collect();
+            let all = lines(&plate, lane, e, &points, &params);
+            // ∫ δ_M dy / a = (b/a) ∫ δ_M dη, against (1 - e/a)/4.
+            let integral: f64 = all
+                .iter()
+                .zip(&weights)
+                .map(|(l, wt)| wt * l.moment_x.eval(0.5))
+                .sum::<f64>()
+                / a_over_b;
+            let beam = (1.0 - e) / 4.0;
+            assert!(
+                (integral - beam).abs() <= 1e-6 * beam,
+                "{name}, lane {lane}: {integral} vs {beam}"
+            );
+        }
+    }
+}
+
+/// Per harmonic, integrating the strip equation across the width with free
+/// edges gives `∫ (dκ² u - (D1/Dy) u'') dη = 1/κ²` exactly; this checks both
+/// edge conditions and the D1 term.
+#[test]
+fn each_harmonic_carries_the_beam_moment() {
+    for (name, plate) in plates() {
+        let ratios = Ratios::of(&plate);
+        for m in [1, 2, 7, 30] {
+            let op = StripOperator::harmonic(&plate, m);
+            for (lane, w) in [(0.0, 0.05), (0.4, 0.1), (-0.2, 0.0)] {
+                let solution = op.solve(lane, w);
+                // Panels fine enough for the edge layers e^{-μ|η - edge|}, μ ≈ 125 at m = 30.
+                let (etas, weights) = width_quadrature(lane, w, 60);
+                let k2 = op.kappa * op.kappa;
+                let integral: f64 = etas
+                    .iter()
+                    .zip(&weights)
+                    .map(|(&y, wt)| {
+                        let u = solution.eval(y);
+                        wt * (ratios.d * k2 * u.value - ratios.d1 * u.d2)
+                    })
+                    .sum();
+                assert!(
+                    (integral * k2 - 1.0).abs() <= 1e-9,
+                    "{name}, m = {m}, lane {lane}: κ² ∫ = {}",
+                    integral * k2
+                );
+            }
+        }
+    }
+}
+
+/// `δ_D = (a/b) Σ_mn f_mn Y_mn(y) sin kx₀ sin kx / (K_mn λ_mn)`, the static
+/// limit of the paper's eqs. (3)-(7), from `plate-modes` alone.
+fn modal_deflection(
+    plate: &Plate,
+    lane: f64,
+    e: f64,
+    point: Point,
+    x0: f64,
+    harmonics: u32,
+    per_harmonic: usize,
+) -> f64 {
+    let w = e * plate.span() / plate.width();
+    let mut sum = 0.0;
+    for m in 1..=harmonics {
+        let k = f64::from(m) * PI;
+        let ke = k * e;
+        let sinc = if ke == 0.0 { 1.0 } else { ke.sin() / ke };
+        for mode in modes(plate, m, per_harmonic).unwrap() {
+            let f = sinc * mode.shape.patch_average(lane, w).unwrap();
+            sum += f * mode.shape.eval(point.y).value * (k * x0).sin() * (k * point.x).sin()
+                / (mode.shape.k() * mode.lambda);
+        }
+    }
+    sum * plate.span() / plate.width()
+}
+
+#[test]
+fn deflection_matches_double_modal_series() {
+    let cases = [
+        (0.45, Point { x: 0.5, y: 0.45 }, 0.5),
+        (0.45, Point { x: 0.5, y: -0.45 }, 0.37),
+        (0.0, Point { x: 0.3, y: 0.2 }, 0.6),
+    ];
+    for (name, plate) in plates() {
+        for (lane, point, x0) in cases {
+            let e = 0.02;
+            if lane + e * plate.span() / plate.width() > 0.5 {
+                continue;
+            }
+            let levy = lines(&plate, lane, e, &[point], &SeriesParams::default())[0]
+                .deflection
+                .eval(x0);
+            let modal = modal_deflection(&plate, lane, e, point, x0, 400, 200);
+            let rel = (levy - modal).abs() / levy.abs();
+            assert!(
+                rel <= 1e-6,
+                "{name}, lane {lane}, {point:?}, x0 {x0}: Lévy {levy:e}, modal {modal:e}, rel {rel:e}"
+            );
+        }
+    }
+}
+
+/// A load on the centre line gives responses symmetric in y, and a lane at
+/// `+c` mirrors a lane at `-c`.
+#[test]
+fn symmetry_in_y() {
+    let ys = [0.5, 0.45, 0.3, 0.1, 0.02];
+    for (name, plate) in plates() {
+        let params = SeriesParams::default();
+        let sym: Vec<Point> = ys
+            .iter()
+            .flat_map(|&y| [Point { x: 0.5, y }, Point { x: 0.5, y: -y }])
+            .collect();
+        let central = lines(&plate, 0.0, 0.02, &sym, &params);
+        let plus = lines(&plate, 0.25, 0.02, &sym, &params);
+        let minus = lines(&plate, -0.25, 0.02, &sym, &params);
+        for q in Quantity::ALL {
+            // M_y vanishes at the free edges, so compare against the line's scale.
+            let scale = |l: &[PointLines]| {
+                l.iter()
+                    .map(|p| static_extreme(p.line(q)).value.abs())
+                    .fold(0.0, f64::max)
+            };
+            let (central_scale, plus_scale) = (scale(&central), scale(&plus));
+            for i in 0..ys.len() {
+                for x0 in [0.5, 0.31] {
+                    let pair = |l: &[PointLines]| {
+                        (l[2 * i].line(q).eval(x0), l[2 * i + 1].line(q).eval(x0))
+                    };
+                    let (a, b) = pair(&central);
+                    assert!(
+                        (a - b).abs() <= 1e-12 * central_scale,
+                        "{name} {q:?} y = ±{}: {a} vs {b}",
+                        ys[i]
+                    );
+                    let (p, _) = pair(&plus);
+                    let (_, m) = pair(&minus);
+                    assert!(
+                        (p - m).abs() <= 1e-12 * plus_scale,
+                        "{name} {q:?} mirror: {p} vs {m}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Tightening the tolerance tenfold moves the result by less than the error
+/// reported for the looser request.
+#[test]
+fn convergence_report_is_honest() {
+    for (name, plate) in plates() {
+        let points = [
+            Point { x: 0.5, y: 0.3 },
+            Point { x: 0.5, y: 0.0 },
+            Point { x: 0.4, y: -0.45 },
+            Point { x: 0.5, y: 0.31 },
+        ];
+        for tolerance in [1e-5, 1e-7, 1e-9] {
+            let loose = lines(
+                &plate,
+                0.3,
+                0.02,
+                &points,
+                &SeriesParams {
+                    tolerance,
+                    max_terms: 200_000,
+                },
+            );
+            let tight = lines(
+                &plate,
+                0.3,
+                0.02,
+                &points,
+                &SeriesParams {
+                    tolerance: tolerance / 10.0,
+                    max_terms: 200_000,
+                },
+            );
+            for (l, t) in loose.iter().zip(&tight) {
+                for q in Quantity::ALL {
+                    let (ll, tl) = (l.line(q), t.line(q));
+                    for x0 in [0.5, 0.45, 0.2] {
+                        let change = (ll.eval(x0) - tl.eval(x0)).abs();
+                        let reported = ll.info().error;
+                        assert!(
+                            change <= reported * 1.000_001 + 1e-15 * tl.eval(x0).abs(),
+                            "{name} {q:?} at {:?}, tol {tolerance:e}: change {change:e} > reported {reported:e} ({} terms)",
+                            l.point,
+                            ll.info().terms
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The closed forms of `asymptotic` against direct summation where that
+/// converges fast (a patch, `ε >= 0.05`, or `p = 4`), and against simply
+/// supported beam statics (influence lines of a point load of unit size on a
+/// beam of unit `EI`, span `a = 1`):
+/// `M(x; ξ) = x (1 - ξ)` and `w(x; ξ) = x (1 - ξ)(1 - (1 - ξ)² - x²)/6` for
+/// `x <= ξ`, which are `(2/π²) Σ sin mπξ sin mπx / m²` and
+/// `(2/π⁴) Σ sin mπξ sin mπx / m⁴`; and the midspan moment `(a - e)/4` under a
+/// centred patch.
+#[test]
+fn closed_form_sums_match_direct_summation() {
+    let direct = |p: i32, theta0: f64, theta: f64, eps: f64| -> f64 {
+        (1..=400_000)
+            .map(|m| {
+                let m = f64::from(m);
+                let sinc = if eps == 0.0 {
+                    1.0
+                } else {
+                    (m * eps).sin() / (m * eps)
+                };
+                (m * theta0).sin() * (m * theta).sin() * sinc / m.powi(p)
+            })
+            .sum()
+    };
+    for (theta0, theta, eps) in [
+        (0.3, 1.1, 0.08),
+        (PI / 2.0, PI / 2.0, 0.05),
+        (2.9, 0.4, 0.3),
+    ] {
+        for p in [2, 4] {
+            let closed = asymptotic::beam_strip_sum(p, theta0, theta, eps);
+            let sum = direct(p as i32, theta0, theta, eps);
+            assert!(
+                (closed - sum).abs() <= 1e-11,
+                "p = {p}, ({theta0}, {theta}, {eps}): {closed} vs {sum}"
+            );
+        }
+    }
+    for eps in [0.0, 1e-7] {
+        let closed = asymptotic::beam_strip_sum(4, 2.9, 0.4, eps);
+        let sum = direct(4, 2.9, 0.4, eps);
+        assert!(
+            (closed - sum).abs() <= 1e-12,
+            "p = 4, ε = {eps}: {closed} vs {sum}"
+        );
+    }
+    for (x, xi) in [(0.2, 0.7), (0.5, 0.5), (0.35, 0.9)] {
+        let moment = x * (1.0 - xi);
+        let deflection = x * (1.0 - xi) * (1.0 - (1.0 - xi) * (1.0 - xi) - x * x) / 6.0;
+        let m_sum = 2.0 / (PI * PI) * asymptotic::beam_strip_sum(2, PI * xi, PI * x, 0.0);
+        let w_sum = 2.0 / PI.powi(4) * asymptotic::beam_strip_sum(4, PI * xi, PI * x, 0.0);
+        assert!(
+            (m_sum - moment).abs() <= 1e-15 && (w_sum - deflection).abs() <= 1e-15,
+            "x = {x}, ξ = {xi}"
+        );
+        // Symmetric in load and response point (reciprocity of the beam).
+        let (ab, ba) = (
+            asymptotic::beam_strip_sum(4, PI * xi, PI * x, 0.0),
+            asymptotic::beam_strip_sum(4, PI * x, PI * xi, 0.0),
+        );
+        assert!((ab - ba).abs() <= 1e-13 * ab.abs());
+    }
+    for e_over_a in [0.0, 0.01, 0.025, 0.1] {
+        let sum = asymptotic::beam_strip_sum(2, PI / 2.0, PI / 2.0, PI * e_over_a);
+        let beam = PI * PI * (1.0 - e_over_a) / 8.0;
+        assert!(
+            (sum - beam).abs() <= 1e-14,
+            "e/a = {e_over_a}: {sum} vs {beam}"
+        );
+    }
+}
+
+/// Static extremes keep their sign: under an eccentric load the unloaded edge
+/// deflects upward, and the loaded point's moment peaks with the load at
+/// midspan.
+#[test]
+fn static_extremes_keep_their_sign() {
+    let plate = Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap();
+    let points = [
+        Point { x: 0.5, y: -0.45 },
+        Point { x: 0.5, y: 0.0 },
+        Point { x: 0.5, y: 0.45 },
+    ];
+    let all = lines(&plate, 0.45, 0.025, &points, &SeriesParams::default());
+    let unloaded = static_extreme(&all[0].deflection);
+    assert!(unloaded.value < 0.0, "{unloaded:?}");
+    assert!(static_extreme(&all[0].moment_x).value < 0.0);
+    let loaded = static_extreme(&all[2].moment_x);
+    assert!(
+        loaded.value > 0.0 && (loaded.x0 - 0.5).abs() <= 1e-6,
+        "{loaded:?}"
+    );
+    // The extreme is the largest magnitude on a fine scan.
+    for line in [&all[0].deflection, &all[1].moment_x, &all[2].deflection] {
+        let extreme = static_extreme(line);
+        let scan = (0..=10_000)
+            .map(|i| line.eval(f64::from(i) / 1e4).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            extreme.value.abs() >= scan * (1.0 - 1e-12),
+            "{extreme:?} vs scan {scan}"
+        );
+    }
+}
+
+/// The tabulated line stays within its stated interpolation bound.
+#[test]
+fn table_stays_within_its_bound() {
+    for (name, plate) in plates() {
+        let points = [Point { x: 0.5, y: 0.45 }, Point { x: 0.5, y: -0.45 }];
+        let lane = if plate.span() / plate.width() > 1.5 {
+            0.45
+        } else {
+            0.4
+        };
+        let all = lines(&plate, lane, 0.025, &points, &SeriesParams::default());
+        for l in &all {
+            for q in [Quantity::Deflection, Quantity::MomentX] {
+                let line = l.line(q);
+                let scale = static_extreme(line).value.abs();
+                let table = InfluenceTable::new(line, 1e-9 * scale);
+                let bound = table.interpolation_error();
+                assert!(
+                    bound <= 1e-9 * scale || table.intervals() == quasistatic::table::MAX_INTERVALS
+                );
+                for i in 0..=997 {
+                    let x0 = f64::from(i) / 997.0;
+                    let diff = (table.eval(x0) - line.eval(x0)).abs();
+                    assert!(
+                        diff <= bound + 1e-14 * scale,
+                        "{name} {q:?} x0 {x0}: {diff:e} > {bound:e}"
+                    );
+                }
+            }
+        }
+    }
+}
