@@ -32,7 +32,26 @@ pub enum Command {
     /// The plate's natural frequencies and modes (Table 2 of the paper).
     #[command(long_about = MODES_ABOUT, after_help = EXIT_CODES)]
     Modes(ModesArgs),
+    /// Static influence coefficients at the midspan output points.
+    #[command(long_about = STATICS_ABOUT, after_help = EXIT_CODES)]
+    Statics(StaticsArgs),
 }
+
+const STATICS_ABOUT: &str = "Static influence coefficients at the midspan output points.
+
+A unit load P spread over a square patch of half-side e (load.patch = e/a,
+default 0.025) moves along the lane y = c (load.lane = c/b, default 0). For
+each output point (output.points, y/b at x = a/2, default [-0.45, 0, 0.45])
+it prints the static extremes along the lane, sign kept, and where they occur:
+
+  delta_D    deflection coefficient, W = P a^2 delta_D / Dx
+  delta_M    moment coefficient, Mx = P delta_M, Mx = -(Dx W_xx + D1 W_yy)
+  delta_My   transverse moment coefficient, My = P delta_My
+  x/a        load position (patch centre / span) of the extreme
+  terms      harmonics summed; error: estimated relative truncation error
+
+The extremes normalise the amplification factors AFD and AFM (eqs. 18-19).
+At an unloaded edge they are negative.";
 
 const MODES_ABOUT: &str = "The plate's natural frequencies and modes (Table 2 of the paper).
 
@@ -48,6 +67,29 @@ and prints them sorted by frequency:
   lambda     rho p^2 a^4 / Dx (nondimensional)
   omega      circular frequency p_mn, rad per unit of time of the config
   frequency  p_mn / 2 pi, Hz when the config's time unit is the second";
+
+/// `bridgedyn statics`.
+#[derive(Debug, Args)]
+pub struct StaticsArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Print JSON, `{"lane", "patch", "points": [{"y", "delta_d", "delta_m",
+    /// "x_at_delta_d", "x_at_delta_m", "delta_my", "x_at_delta_my", "terms_d",
+    /// "error_d", "terms_m", "error_m"}]}`, instead of a table. x is the load
+    /// position / a, y is y/b.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Also write the influence lines to this CSV file, in long form: columns
+    /// x (load position / a), y (y/b), delta_d, delta_m, delta_my.
+    #[arg(long, value_name = "OUT.csv")]
+    pub line: Option<PathBuf>,
+
+    /// Load positions in the --line CSV, evenly spaced from x/a = 0 to 1.
+    #[arg(long, value_name = "N", default_value_t = 201)]
+    pub line_samples: usize,
+}
 
 /// Options shared by every command that reads a config.
 #[derive(Debug, Args)]

@@ -14,6 +14,8 @@ use std::path::Path;
 pub const MAX_HARMONIC: i64 = 500;
 /// The largest number of modes per harmonic accepted in `solver.n`.
 pub const MAX_MODES_PER_HARMONIC: i64 = 200;
+/// The largest number of output points accepted in `output.points`.
+pub const MAX_OUTPUT_POINTS: usize = 1000;
 
 /// Why a configuration was rejected.
 #[derive(Debug, thiserror::Error)]
@@ -68,7 +70,22 @@ enum OneOrMany {
 struct RawConfig {
     title: Option<String>,
     bridge: Option<RawBridge>,
+    load: Option<RawLoad>,
+    output: Option<RawOutput>,
     solver: Option<RawSolver>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLoad {
+    lane: Option<f64>,
+    patch: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    points: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -88,6 +105,7 @@ struct RawBridge {
 struct RawSolver {
     m: Option<OneOrMany>,
     n: Option<i64>,
+    series_tolerance: Option<f64>,
 }
 
 /// The bridge deck of `[bridge]`, in the config's own consistent units.
@@ -109,14 +127,44 @@ pub struct BridgeConfig {
     pub rho: f64,
 }
 
-/// The mode set of `[solver]`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// The numerics of `[solver]`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SolverConfig {
     /// `m`: harmonics along the span (default `[1]`), distinct, ascending.
     pub harmonics: Vec<u32>,
     /// `n`: modes per harmonic, by frequency (default 5).
     pub modes_per_harmonic: u32,
+    /// `series_tolerance`: target of the static influence series, relative
+    /// to each influence line's scale (default `1e-10`).
+    pub series_tolerance: f64,
 }
+
+/// The moving load of `[load]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadConfig {
+    /// `lane`: `c/b`, the lane's offset from the centre line (default 0).
+    pub lane: f64,
+    /// `patch`: `e/a`, half the side of the square contact patch (default
+    /// 0.025, the value assumed throughout: the paper does not give it).
+    pub patch: f64,
+}
+
+/// The response points of `[output]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputConfig {
+    /// `points`: `y/b` of the midspan (`x = a/2`) output points (default
+    /// `[-0.45, 0.0, 0.45]`).
+    pub points: Vec<f64>,
+}
+
+/// The default `load.patch`, `e/a`.
+pub const DEFAULT_PATCH: f64 = 0.025;
+/// The default `output.points`.
+pub const DEFAULT_POINTS: [f64; 3] = [-0.45, 0.0, 0.45];
+/// The default `solver.series_tolerance`.
+pub const DEFAULT_SERIES_TOLERANCE: f64 = 1e-10;
+/// Rounding allowed when a patch touches a free edge.
+const EDGE_ROUNDING: f64 = 1e-9;
 
 /// A validated configuration.
 #[derive(Debug, Clone)]
@@ -127,6 +175,10 @@ pub struct Scenario {
     pub bridge: BridgeConfig,
     /// The plate built from `[bridge]`.
     pub plate: Plate,
+    /// `[load]`.
+    pub load: LoadConfig,
+    /// `[output]`.
+    pub output: OutputConfig,
     /// `[solver]`.
     pub solver: SolverConfig,
 }
@@ -390,15 +442,76 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
             format!("must be an integer from 1 to {MAX_MODES_PER_HARMONIC}"),
         ));
     }
+    let series_tolerance = solver.series_tolerance.unwrap_or(DEFAULT_SERIES_TOLERANCE);
+    if !(series_tolerance > 0.0 && series_tolerance <= 1e-3) {
+        return Err(out_of_range(
+            "solver.series_tolerance",
+            series_tolerance,
+            "must be a number in (0, 1e-3]",
+        ));
+    }
+    let load = validate_load(raw.load.unwrap_or_default(), &bridge)?;
+    let output = validate_output(raw.output.unwrap_or_default())?;
     Ok(Scenario {
         title: raw.title,
         bridge,
         plate,
+        load,
+        output,
         solver: SolverConfig {
             harmonics,
             modes_per_harmonic: n as u32,
+            series_tolerance,
         },
     })
+}
+
+fn validate_load(raw: RawLoad, bridge: &BridgeConfig) -> Result<LoadConfig, ConfigError> {
+    let lane = raw.lane.unwrap_or(0.0);
+    if !(lane.is_finite() && lane.abs() <= 0.5) {
+        return Err(out_of_range("load.lane", lane, "must be c/b with |c/b| <= 0.5"));
+    }
+    let patch = raw.patch.unwrap_or(DEFAULT_PATCH);
+    if !(patch.is_finite() && patch > 0.0 && patch < 0.5) {
+        return Err(out_of_range(
+            "load.patch",
+            patch,
+            "must be e/a with 0 < e/a < 0.5 (a square patch of side 2e shorter than the span)",
+        ));
+    }
+    let half_width = patch * bridge.span / bridge.width;
+    let reach = lane.abs() + half_width;
+    if reach > 0.5 * (1.0 + EDGE_ROUNDING) {
+        return Err(out_of_range(
+            "load.lane",
+            lane,
+            format!(
+                "with load.patch = {patch} the patch reaches {reach} b from the centre line; \
+                 |lane| + patch * span / width must not exceed 0.5"
+            ),
+        ));
+    }
+    Ok(LoadConfig { lane, patch })
+}
+
+fn validate_output(raw: RawOutput) -> Result<OutputConfig, ConfigError> {
+    let points = raw.points.unwrap_or_else(|| DEFAULT_POINTS.to_vec());
+    if points.is_empty() {
+        return Err(out_of_range("output.points", "[]", "must list at least one y/b"));
+    }
+    if points.len() > MAX_OUTPUT_POINTS {
+        return Err(out_of_range(
+            "output.points",
+            format!("({} values)", points.len()),
+            format!("may list at most {MAX_OUTPUT_POINTS} points"),
+        ));
+    }
+    for &y in &points {
+        if !(y.is_finite() && y.abs() <= 0.5) {
+            return Err(out_of_range("output.points", y, "each y/b must lie in [-0.5, 0.5]"));
+        }
+    }
+    Ok(OutputConfig { points })
 }
 
 #[cfg(test)]
@@ -474,6 +587,21 @@ mod tests {
         );
         let err = parse_with(&["solver.m=[1, 1]"]).unwrap_err().to_string();
         assert!(err.contains("twice"), "{err}");
+    }
+
+    #[test]
+    fn load_defaults_and_edge_touching_patch() {
+        let s = parse_with(&[]).unwrap();
+        assert_eq!((s.load.lane, s.load.patch), (0.0, DEFAULT_PATCH));
+        assert_eq!(s.output.points, DEFAULT_POINTS.to_vec());
+        // a/b = 1: lane 0.475 with e/a = 0.025 touches the edge exactly.
+        assert!(parse_with(&["load.lane=0.475"]).is_ok());
+        let err = parse_with(&["load.lane=0.48"]).unwrap_err().to_string();
+        assert!(err.starts_with("load.lane = 0.48: with load.patch = 0.025"), "{err}");
+        let err = parse_with(&["load.patch=0"]).unwrap_err().to_string();
+        assert!(err.starts_with("load.patch = 0: must be e/a"), "{err}");
+        let err = parse_with(&["output.points=[0.0, 0.7]"]).unwrap_err().to_string();
+        assert!(err.starts_with("output.points = 0.7"), "{err}");
     }
 
     #[test]

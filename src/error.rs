@@ -2,6 +2,7 @@
 
 use crate::config::ConfigError;
 use plate_modes::ModeError;
+use quasistatic::QuasistaticError;
 
 /// Exit codes, documented in the README and in `bridgedyn --help`.
 pub mod exit {
@@ -26,6 +27,14 @@ pub enum Error {
     /// The mode solver failed.
     #[error("mode solver: {0}")]
     Modes(#[from] ModeError),
+
+    /// The static influence series failed.
+    #[error("static influence series: {0}")]
+    Statics(#[from] QuasistaticError),
+
+    /// A command-line option out of its range.
+    #[error("{0}")]
+    Usage(String),
 
     /// `modes --verify` found the exact roots and the Rayleigh-Ritz
     /// discretisation in disagreement.
@@ -52,7 +61,9 @@ impl Error {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) | Self::Output { .. } => exit::USAGE,
+            Self::Config(_) | Self::Output { .. } | Self::Usage(_) => exit::USAGE,
+            Self::Statics(QuasistaticError::NotConverged { .. }) => exit::NUMERICAL,
+            Self::Statics(_) => exit::USAGE,
             Self::Modes(ModeError::NoRootInBracket { .. } | ModeError::RitzFailed { .. })
             | Self::VerificationFailed { .. } => exit::NUMERICAL,
             Self::Modes(_) => exit::USAGE,

@@ -2,14 +2,16 @@
 //! moving sprung loads.
 //!
 //! The library wires the crates together: [`plate_modes`] for the plate's
-//! normal modes, and (in later modules) the static influence series and the
-//! Runge-Kutta-Nyström integration. The binary is a thin shell around
+//! normal modes, [`quasistatic`] for the static influence series, and (in
+//! later modules) the Runge-Kutta-Nyström integration. The binary is a thin shell around
 //! [`run`].
 
 pub mod cli;
 pub mod commands;
 pub mod config;
 mod error;
+pub mod output;
+pub mod statics;
 
 pub use error::{Error, exit};
 
@@ -17,5 +19,6 @@ pub use error::{Error, exit};
 pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
     match &cli.command {
         cli::Command::Modes(args) => commands::modes::run(args, out),
+        cli::Command::Statics(args) => commands::statics::run(args, out),
     }
 }

@@ -1,3 +1,4 @@
 //! One module per verb.
 
 pub mod modes;
+pub mod statics;
