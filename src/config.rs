@@ -6,7 +6,7 @@
 //! scenario, in which every physical value has been range-checked. Keys, units
 //! and defaults are listed in the README's configuration reference.
 
-use plate_modes::Plate;
+use plate_modes::{ModeError, Plate};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -247,6 +247,11 @@ fn friendly(message: &str) -> String {
             "data did not match any variant of untagged enum OneOrMany",
             "expected an integer or a list of integers, e.g. [1, 3]",
         )
+        .replace("expected struct RawBridge", "expected the table [bridge]")
+        .replace("expected struct RawLoad", "expected the table [load]")
+        .replace("expected struct RawOutput", "expected the table [output]")
+        .replace("expected struct RawSolver", "expected the table [solver]")
+        .replace("expected struct RawConfig", "expected a table")
 }
 
 /// Applies `KEY=VALUE`, where KEY is a dotted path and VALUE a TOML value. A
@@ -303,8 +308,8 @@ fn parse_value(text: &str) -> Option<toml::Value> {
     }
     let bare = text
         .chars()
-        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        && text.starts_with(|c: char| c.is_ascii_alphabetic());
+        .all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+        && text.starts_with(char::is_alphabetic);
     bare.then(|| toml::Value::String(text.to_string()))
 }
 
@@ -329,7 +334,78 @@ fn positive(
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(out_of_range(key, value, "must be a positive finite number"))
+        Err(out_of_range(
+            key,
+            display_number(value),
+            "must be a positive finite number",
+        ))
+    }
+}
+
+/// A number as a person would write it: shortest round-trip digits, in
+/// exponent form when very large or small.
+pub fn display_number(value: f64) -> String {
+    if value != 0.0 && value.is_finite() && !(1e-4..1e16).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// The plate's own checks, named by their config keys.
+fn plate_error(error: ModeError, bridge: &BridgeConfig) -> ConfigError {
+    let key = |name: &str| {
+        name.split(" / ")
+            .map(|part| format!("bridge.{part}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    match error {
+        ModeError::NotPositive { name, value } => out_of_range(
+            &key(name),
+            display_number(value),
+            "must be a positive finite number",
+        ),
+        ModeError::OutOfScale {
+            name,
+            value,
+            min,
+            max,
+        } => out_of_range(
+            &key(name),
+            display_number(value),
+            format!("must lie between {min:e} and {max:e}"),
+        ),
+        ModeError::NegativeD1 { value } => out_of_range(
+            "bridge.d1",
+            display_number(value),
+            "must be a finite number >= 0",
+        ),
+        ModeError::NoTorsionalRigidity { d1, h } => out_of_range(
+            "bridge.d1",
+            display_number(d1),
+            format!(
+                "must be below bridge.h = {}, so that the torsional rigidity Dxy = (h - d1)/2 is positive",
+                display_number(h)
+            ),
+        ),
+        ModeError::IndefiniteEnergy { d1, limit, .. } => out_of_range(
+            "bridge.d1",
+            display_number(d1),
+            format!(
+                "must be below sqrt(dx*dy) = {}, for a positive definite strain energy",
+                display_number(limit)
+            ),
+        ),
+        other => out_of_range(
+            "bridge",
+            format!(
+                "(span {}, width {})",
+                display_number(bridge.span),
+                display_number(bridge.width)
+            ),
+            other.to_string(),
+        ),
     }
 }
 
@@ -362,30 +438,6 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     )?;
     let rho = positive("bridge.rho", "the mass per unit area rho", bridge.rho)?;
     let d1 = bridge.d1.unwrap_or(0.0);
-    if !(d1.is_finite() && d1 >= 0.0) {
-        return Err(out_of_range(
-            "bridge.d1",
-            d1,
-            "must be a finite number >= 0",
-        ));
-    }
-    if d1 >= h {
-        return Err(out_of_range(
-            "bridge.d1",
-            d1,
-            format!(
-                "must be below bridge.h = {h}, so that the torsional rigidity Dxy = (h - d1)/2 is positive"
-            ),
-        ));
-    }
-    let limit = (dx * dy).sqrt();
-    if d1 >= limit {
-        return Err(out_of_range(
-            "bridge.d1",
-            d1,
-            format!("must be below sqrt(dx*dy) = {limit}, for a positive definite strain energy"),
-        ));
-    }
     let bridge = BridgeConfig {
         span,
         width,
@@ -395,12 +447,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         d1,
         rho,
     };
-    let plate =
-        Plate::new(span, width, dx, dy, h, d1, rho).map_err(|e| ConfigError::OutOfRange {
-            key: "bridge".into(),
-            value: "(table)".into(),
-            expected: e.to_string(),
-        })?;
+    let plate = Plate::new(span, width, dx, dy, h, d1, rho).map_err(|e| plate_error(e, &bridge))?;
 
     let solver = raw.solver.unwrap_or_default();
     let listed = match solver.m {
@@ -469,7 +516,11 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
 fn validate_load(raw: RawLoad, bridge: &BridgeConfig) -> Result<LoadConfig, ConfigError> {
     let lane = raw.lane.unwrap_or(0.0);
     if !(lane.is_finite() && lane.abs() <= 0.5) {
-        return Err(out_of_range("load.lane", lane, "must be c/b with |c/b| <= 0.5"));
+        return Err(out_of_range(
+            "load.lane",
+            lane,
+            "must be c/b with |c/b| <= 0.5",
+        ));
     }
     let patch = raw.patch.unwrap_or(DEFAULT_PATCH);
     if !(patch.is_finite() && patch > 0.0 && patch < 0.5) {
@@ -497,7 +548,11 @@ fn validate_load(raw: RawLoad, bridge: &BridgeConfig) -> Result<LoadConfig, Conf
 fn validate_output(raw: RawOutput) -> Result<OutputConfig, ConfigError> {
     let points = raw.points.unwrap_or_else(|| DEFAULT_POINTS.to_vec());
     if points.is_empty() {
-        return Err(out_of_range("output.points", "[]", "must list at least one y/b"));
+        return Err(out_of_range(
+            "output.points",
+            "[]",
+            "must list at least one y/b",
+        ));
     }
     if points.len() > MAX_OUTPUT_POINTS {
         return Err(out_of_range(
@@ -508,7 +563,11 @@ fn validate_output(raw: RawOutput) -> Result<OutputConfig, ConfigError> {
     }
     for &y in &points {
         if !(y.is_finite() && y.abs() <= 0.5) {
-            return Err(out_of_range("output.points", y, "each y/b must lie in [-0.5, 0.5]"));
+            return Err(out_of_range(
+                "output.points",
+                y,
+                "each y/b must lie in [-0.5, 0.5]",
+            ));
         }
     }
     Ok(OutputConfig { points })
@@ -597,10 +656,15 @@ mod tests {
         // a/b = 1: lane 0.475 with e/a = 0.025 touches the edge exactly.
         assert!(parse_with(&["load.lane=0.475"]).is_ok());
         let err = parse_with(&["load.lane=0.48"]).unwrap_err().to_string();
-        assert!(err.starts_with("load.lane = 0.48: with load.patch = 0.025"), "{err}");
+        assert!(
+            err.starts_with("load.lane = 0.48: with load.patch = 0.025"),
+            "{err}"
+        );
         let err = parse_with(&["load.patch=0"]).unwrap_err().to_string();
         assert!(err.starts_with("load.patch = 0: must be e/a"), "{err}");
-        let err = parse_with(&["output.points=[0.0, 0.7]"]).unwrap_err().to_string();
+        let err = parse_with(&["output.points=[0.0, 0.7]"])
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("output.points = 0.7"), "{err}");
     }
 

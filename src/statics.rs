@@ -1,9 +1,11 @@
 //! The static part of the response at the output points, eqs. (11)-(12) of
 //! the seed: influence lines along the lane and their signed extremes.
 
-use crate::config::Scenario;
 use crate::Error;
-use quasistatic::{Extreme, Patch, Point, PointLines, SeriesInfo, SeriesParams, influence_lines, static_extreme};
+use crate::config::Scenario;
+use quasistatic::{
+    Extreme, Patch, Point, PointLines, SeriesInfo, SeriesParams, influence_lines, static_extreme,
+};
 
 /// The largest number of harmonics the influence series may use.
 pub const MAX_SERIES_TERMS: usize = 100_000;
@@ -32,7 +34,12 @@ pub fn point_statics(scenario: &Scenario) -> Result<(Vec<PointLines>, Vec<PointS
         lane: scenario.load.lane,
         half_side: scenario.load.patch,
     };
-    let points: Vec<Point> = scenario.output.points.iter().map(|&y| Point { x: 0.5, y }).collect();
+    let points: Vec<Point> = scenario
+        .output
+        .points
+        .iter()
+        .map(|&y| Point { x: 0.5, y })
+        .collect();
     let params = SeriesParams {
         tolerance: scenario.solver.series_tolerance,
         max_terms: MAX_SERIES_TERMS,

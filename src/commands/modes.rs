@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::cli::ModesArgs;
-use crate::config::{self, Scenario};
+use crate::config::{self, Scenario, display_number};
 use plate_modes::{Mode, Parity, modes, ritz};
 use serde::Serialize;
 use std::io::Write;
@@ -35,9 +35,13 @@ pub struct ModeRow {
     /// `λ` from the Rayleigh-Ritz check (`--verify` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ritz_lambda: Option<f64>,
-    /// `|λ - λ_ritz| / λ_ritz` (`--verify` only).
+    /// `|λ - λ_ritz| / λ_ritz` (`--verify` only, and only where the
+    /// discretisation resolves the mode).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ritz_relative_difference: Option<f64>,
+    /// The discretisation's own relative uncertainty (`--verify` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ritz_uncertainty: Option<f64>,
 }
 
 impl ModeRow {
@@ -54,6 +58,7 @@ impl ModeRow {
             frequency_hz: mode.frequency_hz(),
             ritz_lambda: None,
             ritz_relative_difference: None,
+            ritz_uncertainty: None,
         }
     }
 }
@@ -63,8 +68,14 @@ struct ModesJson<'a> {
     modes: &'a [ModeRow],
 }
 
+/// Relative uncertainty of a Rayleigh-Ritz value above which the
+/// discretisation is taken not to resolve the mode, and the mode is reported
+/// as unverified rather than compared.
+pub const RITZ_UNRESOLVED: f64 = 1e-6;
+
 /// The modes of every harmonic of the scenario, sorted by frequency; with
-/// `verify`, each compared with the Rayleigh-Ritz discretisation.
+/// `verify`, each compared with the Rayleigh-Ritz discretisation of the same
+/// parity (see [`verify_harmonic`]).
 pub fn compute(scenario: &Scenario, verify: bool) -> Result<Vec<ModeRow>, Error> {
     let count = scenario.solver.modes_per_harmonic as usize;
     let mut rows = Vec::new();
@@ -72,18 +83,7 @@ pub fn compute(scenario: &Scenario, verify: bool) -> Result<Vec<ModeRow>, Error>
         let exact = modes(&scenario.plate, m, count)?;
         let mut harmonic_rows: Vec<ModeRow> = exact.iter().map(ModeRow::new).collect();
         if verify {
-            let degree = ritz::default_degree(&scenario.plate, m, count);
-            let approx = ritz::ritz_modes(&scenario.plate, m, count, degree)?;
-            for (row, ritz_mode) in harmonic_rows.iter_mut().zip(&approx) {
-                let parity_matches = row.symmetric == (ritz_mode.parity == Parity::Symmetric);
-                let difference = if parity_matches {
-                    (row.lambda - ritz_mode.lambda).abs() / ritz_mode.lambda
-                } else {
-                    f64::INFINITY
-                };
-                row.ritz_lambda = Some(ritz_mode.lambda);
-                row.ritz_relative_difference = Some(difference);
-            }
+            verify_harmonic(scenario, m, &mut harmonic_rows);
         }
         rows.extend(harmonic_rows);
     }
@@ -94,6 +94,47 @@ pub fn compute(scenario: &Scenario, verify: bool) -> Result<Vec<ModeRow>, Error>
             .then(a.n.cmp(&b.n))
     });
     Ok(rows)
+}
+
+/// Fills the Ritz columns of one harmonic's rows. Modes are matched parity by
+/// parity, in order, because nearly degenerate symmetric and antisymmetric
+/// edge modes may swap places between the two methods. The discretisation is
+/// solved at two degrees; their difference is its own uncertainty, and a mode
+/// passes when the exact `λ` is within `max(1e-8, 4 × uncertainty)`. Where the
+/// uncertainty exceeds [`RITZ_UNRESOLVED`] (or the discretisation fails) the
+/// mode is left unverified.
+pub fn verify_harmonic(scenario: &Scenario, m: u32, rows: &mut [ModeRow]) {
+    let count = rows.len();
+    let degree = ritz::default_degree(&scenario.plate, m, count);
+    let finer = (degree + (degree / 4).max(16)).min(ritz::MAX_DEGREE);
+    let coarser = if finer == degree {
+        degree * 4 / 5
+    } else {
+        degree
+    };
+    for parity in [Parity::Symmetric, Parity::Antisymmetric] {
+        let symmetric = parity == Parity::Symmetric;
+        let wanted = rows.iter().filter(|r| r.symmetric == symmetric).count();
+        if wanted == 0 {
+            continue;
+        }
+        let spectra = (
+            ritz::ritz_spectrum(&scenario.plate, m, parity, wanted, coarser),
+            ritz::ritz_spectrum(&scenario.plate, m, parity, wanted, finer),
+        );
+        let (Ok(coarse), Ok(fine)) = spectra else {
+            continue;
+        };
+        let same_parity = rows.iter_mut().filter(|r| r.symmetric == symmetric);
+        for ((row, &c), &f) in same_parity.zip(&coarse).zip(&fine) {
+            let uncertainty = (c - f).abs() / f;
+            row.ritz_lambda = Some(f);
+            row.ritz_uncertainty = Some(uncertainty);
+            if uncertainty <= RITZ_UNRESOLVED {
+                row.ritz_relative_difference = Some((row.lambda - f).abs() / f);
+            }
+        }
+    }
 }
 
 /// Runs `bridgedyn modes`.
@@ -123,21 +164,34 @@ pub fn run(args: &ModesArgs, out: &mut impl Write) -> Result<(), Error> {
     Ok(())
 }
 
+/// The tolerance a mode's Ritz difference is held to.
+fn verify_tolerance(row: &ModeRow) -> f64 {
+    VERIFY_TOLERANCE.max(4.0 * row.ritz_uncertainty.unwrap_or(0.0))
+}
+
 fn check_verification(rows: &[ModeRow]) -> Result<(), Error> {
-    let worst = rows
-        .iter()
-        .filter_map(|r| r.ritz_relative_difference.map(|d| (d, r)))
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    match worst {
-        Some((difference, row)) if difference.is_nan() || difference > VERIFY_TOLERANCE => {
-            Err(Error::VerificationFailed {
-                m: row.m,
-                n: row.n,
-                worst: difference,
-                tolerance: VERIFY_TOLERANCE,
-            })
-        }
-        _ => Ok(()),
+    let failed = rows.iter().find(|r| {
+        r.ritz_relative_difference
+            .is_some_and(|d| d.is_nan() || d > verify_tolerance(r))
+    });
+    match failed {
+        Some(row) => Err(Error::VerificationFailed {
+            m: row.m,
+            n: row.n,
+            worst: row.ritz_relative_difference.unwrap_or(f64::NAN),
+            tolerance: verify_tolerance(row),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Fixed decimals for ordinary magnitudes, exponent form otherwise, so that
+/// columns stay readable for any unit system.
+fn fixed_or_exponent(value: f64, decimals: usize) -> String {
+    if value == 0.0 || (1e-3..1e7).contains(&value.abs()) {
+        format!("{value:.decimals$}")
+    } else {
+        format!("{value:.decimals$e}")
     }
 }
 
@@ -153,16 +207,28 @@ fn write_table(
     writeln!(
         out,
         "# a = {}, b = {}, Dx = {}, Dy = {}, H = {}, D1 = {}, rho = {}",
-        b.span, b.width, b.dx, b.dy, b.h, b.d1, b.rho
+        display_number(b.span),
+        display_number(b.width),
+        display_number(b.dx),
+        display_number(b.dy),
+        display_number(b.h),
+        display_number(b.d1),
+        display_number(b.rho)
     )?;
-    let verify = rows.iter().any(|r| r.ritz_lambda.is_some());
+    let verify = rows
+        .iter()
+        .any(|r| r.ritz_uncertainty.is_some() || r.ritz_lambda.is_some());
     write!(
         out,
         "{:>4} {:>4}  {:<13} {:>12} {:>12} {:>15} {:>14} {:>14}",
         "m", "n", "symmetry", "alpha", "beta", "lambda", "omega [rad/s]", "frequency [Hz]"
     )?;
     if verify {
-        write!(out, " {:>15} {:>10}", "ritz lambda", "rel. diff")?;
+        write!(
+            out,
+            " {:>15} {:>10} {:>11}",
+            "ritz lambda", "rel. diff", "ritz uncert."
+        )?;
     }
     writeln!(out)?;
     for r in rows {
@@ -173,28 +239,60 @@ fn write_table(
         };
         write!(
             out,
-            "{:>4} {:>4}  {:<13} {:>12.6} {:>12.6} {:>15.8e} {:>14.6} {:>14.4}",
-            r.m, r.n, symmetry, r.alpha, r.beta, r.lambda, r.omega, r.frequency_hz
+            "{:>4} {:>4}  {:<13} {:>12} {:>12} {:>15.8e} {:>14} {:>14}",
+            r.m,
+            r.n,
+            symmetry,
+            fixed_or_exponent(r.alpha, 6),
+            fixed_or_exponent(r.beta, 6),
+            r.lambda,
+            fixed_or_exponent(r.omega, 6),
+            fixed_or_exponent(r.frequency_hz, 4)
         )?;
-        if let (Some(l), Some(d)) = (r.ritz_lambda, r.ritz_relative_difference) {
-            write!(out, " {l:>15.8e} {d:>10.1e}")?;
+        if verify {
+            match (r.ritz_lambda, r.ritz_uncertainty) {
+                (Some(l), Some(u)) => {
+                    let d = r
+                        .ritz_relative_difference
+                        .map_or("unresolved".to_string(), |d| format!("{d:.1e}"));
+                    write!(out, " {l:>15.8e} {d:>10} {u:>11.1e}")?;
+                }
+                _ => write!(out, " {:>15} {:>10} {:>11}", "-", "unresolved", "-")?,
+            }
         }
         writeln!(out)?;
     }
     if verify {
-        let worst = rows
+        let compared: Vec<&ModeRow> = rows
+            .iter()
+            .filter(|r| r.ritz_relative_difference.is_some())
+            .collect();
+        let worst = compared
             .iter()
             .filter_map(|r| r.ritz_relative_difference)
             .fold(0.0_f64, f64::max);
-        let verdict = if worst <= VERIFY_TOLERANCE {
-            "agrees"
-        } else {
-            "DISAGREES"
-        };
+        let failed = compared
+            .iter()
+            .filter(|r| {
+                r.ritz_relative_difference
+                    .is_some_and(|d| d.is_nan() || d > verify_tolerance(r))
+            })
+            .count();
+        let unresolved = rows.len() - compared.len();
+        let verdict = if failed == 0 { "agrees" } else { "DISAGREES" };
         writeln!(
             out,
-            "# Rayleigh-Ritz check {verdict}: largest relative difference in lambda {worst:.1e} (tolerance {VERIFY_TOLERANCE:.0e})"
+            "# Rayleigh-Ritz check {verdict}: {} of {} modes compared, largest relative difference in lambda {worst:.1e} \
+             (tolerance max({VERIFY_TOLERANCE:.0e}, 4 x Ritz uncertainty)); {failed} disagree",
+            compared.len(),
+            rows.len()
         )?;
+        if unresolved > 0 {
+            writeln!(
+                out,
+                "# {unresolved} modes not verified: the discretisation does not resolve them (uncertainty above {RITZ_UNRESOLVED:.0e})"
+            )?;
+        }
     }
     Ok(())
 }

@@ -1,11 +1,11 @@
 //! `bridgedyn statics`: static influence coefficients at the midspan output
 //! points, eqs. (11)-(12) of the seed, and their extremes along the lane.
 
+use crate::Error;
 use crate::cli::StaticsArgs;
 use crate::config::{self, Scenario};
 use crate::output::write_atomically;
 use crate::statics::{PointStatics, point_statics};
-use crate::Error;
 use quasistatic::PointLines;
 use serde::Serialize;
 use std::io::Write;
@@ -100,7 +100,12 @@ fn write_line_csv(lines: &[PointLines], samples: usize, w: &mut impl Write) -> s
     Ok(())
 }
 
-fn write_table(scenario: &Scenario, origin: &str, statics: &[PointStatics], out: &mut impl Write) -> std::io::Result<()> {
+fn write_table(
+    scenario: &Scenario,
+    origin: &str,
+    statics: &[PointStatics],
+    out: &mut impl Write,
+) -> std::io::Result<()> {
     let title = scenario.title.as_deref().unwrap_or(origin);
     writeln!(out, "# {title}")?;
     writeln!(
@@ -135,6 +140,9 @@ fn write_table(scenario: &Scenario, origin: &str, statics: &[PointStatics], out:
             error
         )?;
     }
-    writeln!(out, "# error: the larger estimated relative truncation error of delta_D and delta_M")?;
+    writeln!(
+        out,
+        "# error: the larger estimated relative truncation error of delta_D and delta_M"
+    )?;
     Ok(())
 }

@@ -49,3 +49,23 @@ pub fn characteristic(harmonic: &Harmonic, parity: Parity, beta: BetaBranch) -> 
         Parity::Antisymmetric => alpha * bs2 * s_tilde - as2 * tanh_half * c_tilde,
     }
 }
+
+/// The signs of the characteristic function of interval `j` (`β ∈ [jπ, (j+1)π]`)
+/// at its two ends, known from the phase form in the module docs. Evaluated in
+/// floating point, `sin` and `cos` at `jπ/2` are not exactly zero, and for very
+/// large `α` that rounding times `(A - s)²` can flip the sign at an end; the
+/// bracketing uses these signs instead. The lower end of `j = 0` (`β = 0`) has
+/// no fixed sign.
+pub fn endpoint_signs(j: u32) -> (Option<f64>, Option<f64>) {
+    let k = j.div_ceil(2);
+    let alternating = if k.is_multiple_of(2) { 1.0 } else { -1.0 }; // (-1)^k
+    if !j.is_multiple_of(2) {
+        // Symmetric, β ∈ [(2k-1)π, 2kπ]: signs (-1)^(k+1) and (-1)^k.
+        (Some(-alternating), Some(alternating))
+    } else if k == 0 {
+        (None, Some(1.0))
+    } else {
+        // Antisymmetric, β ∈ [2kπ, (2k+1)π]: signs -(-1)^k and (-1)^k.
+        (Some(-alternating), Some(alternating))
+    }
+}

@@ -32,6 +32,22 @@ pub enum ModeError {
         limit: f64,
     },
 
+    /// A length, rigidity or density outside the range the solver represents.
+    #[error("{name} = {value:e}: must lie between {min:e} and {max:e}")]
+    OutOfScale {
+        name: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+
+    /// A frequency or shape that overflows or underflows floating point.
+    #[error(
+        "mode m = {m}, n = {n} is not representable in floating point (overflow or \
+         underflow): the plate's proportions are too extreme for this harmonic"
+    )]
+    NotRepresentable { m: u32, n: u32 },
+
     /// Harmonics are numbered from 1.
     #[error("m = {m}: the harmonic number must be at least 1")]
     InvalidHarmonic { m: u32 },

@@ -96,6 +96,10 @@ impl Mode {
 ///
 /// Each root is refined by Brent's method to machine precision in `β` (or in
 /// `|β|` on the hyperbolic branch).
+///
+/// When `D_1 > 0` and `m` is large, the lowest symmetric and antisymmetric
+/// modes are edge modes whose frequencies agree to rounding; their order, and
+/// so their `n`, is then arbitrary. Identify such modes by `parity` as well.
 pub fn modes(plate: &Plate, m: u32, count: usize) -> Result<Vec<Mode>, ModeError> {
     let harmonic = plate.harmonic(m)?;
     let mut found: Vec<(f64, Parity)> = Vec::with_capacity(count + 2);
@@ -113,7 +117,7 @@ pub fn modes(plate: &Plate, m: u32, count: usize) -> Result<Vec<Mode>, ModeError
         for parity in [Parity::Symmetric, Parity::Antisymmetric] {
             let mut f =
                 |x: f64| equation::characteristic(&harmonic, parity, BetaBranch::Hyperbolic(x));
-            let roots = roots_in(&mut f, 0.0, beta_max, 256)
+            let roots = roots_in(&mut f, 0.0, beta_max, 256, (None, None))
                 .map_err(|(_, lo, hi)| no_root(m, parity, -lo * lo, -hi * hi))?;
             found.extend(
                 roots
@@ -143,7 +147,7 @@ pub fn modes(plate: &Plate, m: u32, count: usize) -> Result<Vec<Mode>, ModeError
             equation::characteristic(&harmonic, parity, branch)
         };
         let samples = if j == 0 { 128 } else { 16 };
-        let roots = roots_in(&mut f, lo, hi, samples)
+        let roots = roots_in(&mut f, lo, hi, samples, equation::endpoint_signs(j))
             .map_err(|(_, a, b)| no_root(m, parity, a * a, b * b))?;
         if j >= 1 && roots.is_empty() {
             // Guaranteed by the sign change across the interval; reaching this
@@ -155,29 +159,39 @@ pub fn modes(plate: &Plate, m: u32, count: usize) -> Result<Vec<Mode>, ModeError
     }
     found.sort_by(|a, b| a.0.total_cmp(&b.0));
     found.truncate(count);
-    Ok(found
+    found
         .into_iter()
         .zip(1..)
         .map(|((t, parity), n)| build_mode(&harmonic, n, t, parity))
-        .collect())
+        .collect()
 }
 
 fn no_root(m: u32, parity: Parity, lo: f64, hi: f64) -> ModeError {
     ModeError::NoRootInBracket { m, parity, lo, hi }
 }
 
-fn build_mode(harmonic: &Harmonic, n: u32, t: f64, parity: Parity) -> Mode {
+fn build_mode(harmonic: &Harmonic, n: u32, t: f64, parity: Parity) -> Result<Mode, ModeError> {
     let alpha = harmonic.alpha_squared(t).sqrt();
     let lambda = harmonic.lambda(t);
+    let omega = harmonic.circular_frequency(lambda);
     let branch = BetaBranch::from_beta_squared(t);
-    Mode {
+    let shape = Shape::new(parity, alpha, branch, harmonic.s, harmonic.q);
+    let k = shape.k();
+    if !([alpha, lambda, omega, k]
+        .iter()
+        .all(|v| v.is_finite() && *v > 0.0)
+        && t.is_finite())
+    {
+        return Err(ModeError::NotRepresentable { m: harmonic.m, n });
+    }
+    Ok(Mode {
         m: harmonic.m,
         n,
         parity,
         alpha,
         beta_squared: t,
         lambda,
-        omega: harmonic.circular_frequency(lambda),
-        shape: Shape::new(parity, alpha, branch, harmonic.s, harmonic.q),
-    }
+        omega,
+        shape,
+    })
 }

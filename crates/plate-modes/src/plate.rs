@@ -22,6 +22,18 @@
 use crate::ModeError;
 use std::f64::consts::PI;
 
+/// Smallest length, rigidity or density accepted (in any consistent units).
+pub const MIN_VALUE: f64 = 1e-100;
+/// Largest length, rigidity or density accepted.
+pub const MAX_VALUE: f64 = 1e100;
+/// Smallest `b/a` accepted (and `1/MIN_ASPECT` the largest).
+pub const MIN_ASPECT: f64 = 1e-3;
+/// Smallest `D_x/D_y` accepted (and the reciprocal the largest, also for
+/// `H/D_y`).
+pub const MIN_RATIO: f64 = 1e-8;
+/// Smallest `H/D_y` accepted: a nearly torsion-free plate is representable.
+pub const MIN_TORSION_RATIO: f64 = 1e-16;
+
 /// An orthotropic plate simply supported at `x = 0, a` and free at `y = ±b/2`.
 ///
 /// Any consistent unit system works; only `D_x/ρ` and ratios enter the
@@ -48,7 +60,10 @@ impl Plate {
     /// Checks that the plate is physical: positive lengths, rigidities and
     /// density, a positive torsional rigidity `D_xy = (H - D_1)/2`, and
     /// `0 <= D_1 < sqrt(D_x D_y)`, so that the strain energy is positive
-    /// definite and every frequency is real and positive.
+    /// definite and every frequency is real and positive. Values must also lie
+    /// within `[MIN_VALUE, MAX_VALUE]`, `b/a` within `[1e-3, 1e3]` and
+    /// `D_x/D_y` within `[1e-8, 1e8]` and `H/D_y` within `[1e-16, 1e8]`, so that every harmonic up to
+    /// `m = 500` stays representable.
     pub fn new(
         span: f64,
         width: f64,
@@ -70,13 +85,45 @@ impl Plate {
                 return Err(ModeError::NotPositive { name, value });
             }
         }
+        for (name, value) in [
+            ("span", span),
+            ("width", width),
+            ("dx", dx),
+            ("dy", dy),
+            ("h", h),
+            ("rho", rho),
+        ] {
+            if !(MIN_VALUE..=MAX_VALUE).contains(&value) {
+                return Err(ModeError::OutOfScale {
+                    name,
+                    value,
+                    min: MIN_VALUE,
+                    max: MAX_VALUE,
+                });
+            }
+        }
+        for (name, value, min, max) in [
+            ("width / span", width / span, MIN_ASPECT, 1.0 / MIN_ASPECT),
+            ("dx / dy", dx / dy, MIN_RATIO, 1.0 / MIN_RATIO),
+            ("h / dy", h / dy, MIN_TORSION_RATIO, 1.0 / MIN_RATIO),
+        ] {
+            if !(min..=max).contains(&value) {
+                return Err(ModeError::OutOfScale {
+                    name,
+                    value,
+                    min,
+                    max,
+                });
+            }
+        }
         if !(d1.is_finite() && d1 >= 0.0) {
             return Err(ModeError::NegativeD1 { value: d1 });
         }
         if h <= d1 {
             return Err(ModeError::NoTorsionalRigidity { h, d1 });
         }
-        let limit = (dx * dy).sqrt();
+        // sqrt of each factor, so that small rigidities do not underflow.
+        let limit = dx.sqrt() * dy.sqrt();
         if d1 >= limit {
             return Err(ModeError::IndefiniteEnergy { d1, dx, dy, limit });
         }
@@ -138,11 +185,12 @@ impl Plate {
             dx_kappa4: d_ratio * kappa2 * kappa2,
             s: d1_ratio * kappa2,
             q: (2.0 * h_ratio - d1_ratio) * kappa2,
+            // (h - d1)(h + d1) rather than h² - d1²: no cancellation as H → D1.
             t_min: -kappa2 * d1_ratio * d1_ratio
-                / (h_ratio + (h_ratio * h_ratio - d1_ratio * d1_ratio).sqrt()),
+                / (h_ratio + ((h_ratio - d1_ratio) * (h_ratio + d1_ratio)).sqrt()),
             lambda_scale: aspect.powi(4) / d_ratio,
             beam_lambda: (f64::from(m) * PI).powi(4),
-            omega_scale: (self.dx / (self.rho * self.span.powi(4))).sqrt(),
+            omega_scale: (self.dx / self.rho).sqrt() / self.span / self.span,
         })
     }
 }

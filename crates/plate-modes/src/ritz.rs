@@ -41,8 +41,11 @@ pub fn default_degree(plate: &Plate, m: u32, count: usize) -> usize {
     };
     let beta = std::f64::consts::PI * (count as f64 + 1.0);
     let alpha = (harmonic.two_h_kappa2 + beta * beta).sqrt();
-    ((1.2 * alpha).ceil() as usize + 2 * count + 40).min(1200)
+    ((1.2 * alpha).ceil().min(1e6) as usize + 2 * count + 40).min(MAX_DEGREE)
 }
+
+/// The largest polynomial degree [`default_degree`] proposes.
+pub const MAX_DEGREE: usize = 1200;
 
 /// Gauss-Legendre nodes and weights on `[-1, 1]` (Newton's method on `P_n`
 /// from the Tricomi initial guesses).
@@ -146,84 +149,101 @@ pub fn ritz_modes(
     count: usize,
     degree: usize,
 ) -> Result<Vec<RitzMode>, ModeError> {
+    let mut all = Vec::with_capacity(2 * count);
+    for parity in [Parity::Symmetric, Parity::Antisymmetric] {
+        all.extend(
+            ritz_spectrum(plate, m, parity, count, degree)?
+                .into_iter()
+                .map(|lambda| RitzMode { parity, lambda }),
+        );
+    }
+    all.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
+    all.truncate(count);
+    Ok(all)
+}
+
+/// The lowest `count` values of `λ` of one parity of harmonic `m`, ascending.
+pub fn ritz_spectrum(
+    plate: &Plate,
+    m: u32,
+    parity: Parity,
+    count: usize,
+    degree: usize,
+) -> Result<Vec<f64>, ModeError> {
     let harmonic = plate.harmonic(m)?;
     let degree = degree.max(4);
     let nodes_count = degree + 4;
     let (nodes, weights) = gauss_legendre(nodes_count);
     let p0 = legendre_values(0.0, degree + 2);
     let twist = harmonic.two_h_kappa2 - 2.0 * harmonic.s;
-    let mut all = Vec::new();
-    for parity in [Parity::Symmetric, Parity::Antisymmetric] {
-        let table: Vec<Vec<Trial>> = nodes
-            .iter()
-            .map(|&x| trial_functions(parity, x, &legendre_values(x, degree + 2), &p0, degree))
-            .collect();
-        let size = table[0].len();
-        let mut stiffness = Mat::<f64>::zeros(size, size);
-        let mut mass = Mat::<f64>::zeros(size, size);
-        for (row, &w) in table.iter().zip(&weights) {
-            let w = 0.5 * w; // dη = dx/2
-            for a in 0..size {
-                let (ua, da, sa) = row[a];
-                for b in 0..=a {
-                    let (ub, db, sb) = row[b];
-                    let k = sa * sb - harmonic.s * (ua * sb + sa * ub)
-                        + twist * da * db
-                        + harmonic.dx_kappa4 * ua * ub;
-                    stiffness[(a, b)] += w * k;
-                    mass[(a, b)] += w * ua * ub;
-                }
-            }
-        }
+    let table: Vec<Vec<Trial>> = nodes
+        .iter()
+        .map(|&x| trial_functions(parity, x, &legendre_values(x, degree + 2), &p0, degree))
+        .collect();
+    let size = table[0].len();
+    let mut stiffness = Mat::<f64>::zeros(size, size);
+    let mut mass = Mat::<f64>::zeros(size, size);
+    for (row, &w) in table.iter().zip(&weights) {
+        let w = 0.5 * w; // dη = dx/2
         for a in 0..size {
-            for b in 0..a {
-                stiffness[(b, a)] = stiffness[(a, b)];
-                mass[(b, a)] = mass[(a, b)];
+            let (ua, da, sa) = row[a];
+            for b in 0..=a {
+                let (ub, db, sb) = row[b];
+                let k = sa * sb - harmonic.s * (ua * sb + sa * ub)
+                    + twist * da * db
+                    + harmonic.dx_kappa4 * ua * ub;
+                stiffness[(a, b)] += w * k;
+                mass[(a, b)] += w * ua * ub;
             }
         }
-        let llt = stiffness
-            .llt(Side::Lower)
-            .map_err(|_| ModeError::RitzFailed {
-                m,
-                reason: "stiffness matrix is not positive definite",
-            })?;
-        let l = llt.L();
-        // X = L⁻¹ M, then C = L⁻¹ Xᵀ = L⁻¹ M L⁻ᵀ.
-        let forward = |rhs: &Mat<f64>| -> Mat<f64> {
-            let mut x = rhs.clone();
-            for col in 0..size {
-                for i in 0..size {
-                    let mut v = x[(i, col)];
-                    for k in 0..i {
-                        v -= l[(i, k)] * x[(k, col)];
-                    }
-                    x[(i, col)] = v / l[(i, i)];
-                }
-            }
-            x
-        };
-        let x = forward(&mass);
-        let xt = x.transpose().to_owned();
-        let mut c = forward(&xt);
-        for a in 0..size {
-            for b in 0..a {
-                let avg = 0.5 * (c[(a, b)] + c[(b, a)]);
-                c[(a, b)] = avg;
-                c[(b, a)] = avg;
-            }
-        }
-        let mu = c
-            .self_adjoint_eigenvalues(Side::Lower)
-            .map_err(|_| ModeError::RitzFailed {
-                m,
-                reason: "eigenvalue iteration did not converge",
-            })?;
-        all.extend(mu.iter().rev().take(count).map(|&mu| RitzMode {
-            parity,
-            lambda: harmonic.lambda_from_omega_nd(1.0 / mu),
-        }));
     }
-    all.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
-    all.truncate(count);
-    Ok(all)
+    for a in 0..size {
+        for b in 0..a {
+            stiffness[(b, a)] = stiffness[(a, b)];
+            mass[(b, a)] = mass[(a, b)];
+        }
+    }
+    let llt = stiffness
+        .llt(Side::Lower)
+        .map_err(|_| ModeError::RitzFailed {
+            m,
+            reason: "stiffness matrix is not positive definite",
+        })?;
+    let l = llt.L();
+    // X = L⁻¹ M, then C = L⁻¹ Xᵀ = L⁻¹ M L⁻ᵀ.
+    let forward = |rhs: &Mat<f64>| -> Mat<f64> {
+        let mut x = rhs.clone();
+        for col in 0..size {
+            for i in 0..size {
+                let mut v = x[(i, col)];
+                for k in 0..i {
+                    v -= l[(i, k)] * x[(k, col)];
+                }
+                x[(i, col)] = v / l[(i, i)];
+            }
+        }
+        x
+    };
+    let x = forward(&mass);
+    let xt = x.transpose().to_owned();
+    let mut c = forward(&xt);
+    for a in 0..size {
+        for b in 0..a {
+            let avg = 0.5 * (c[(a, b)] + c[(b, a)]);
+            c[(a, b)] = avg;
+            c[(b, a)] = avg;
+        }
+    }
+    let mu = c
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|_| ModeError::RitzFailed {
+            m,
+            reason: "eigenvalue iteration did not converge",
+        })?;
+    Ok(mu
+        .iter()
+        .rev()
+        .take(count)
+        .map(|&mu| harmonic.lambda_from_omega_nd(1.0 / mu))
+        .collect())
 }

@@ -101,24 +101,30 @@ pub(crate) fn brent(
 /// All roots of `f` in `[lo, hi)`, found by sampling `samples + 1` equally
 /// spaced points and closing every sign change with [`brent`]. A sample at
 /// which `f` is exactly zero counts as a root unless it is `hi` (which belongs
-/// to the next interval).
+/// to the next interval). Where the sign of `f` at an end is known
+/// (`end_signs`), it overrides the computed one.
 pub(crate) fn roots_in(
     f: &mut impl FnMut(f64) -> f64,
     lo: f64,
     hi: f64,
     samples: usize,
+    end_signs: (Option<f64>, Option<f64>),
 ) -> Result<Vec<f64>, (BracketError, f64, f64)> {
+    let with_sign = |value: f64, sign: Option<f64>| match sign {
+        Some(sign) => sign * value.abs().max(f64::MIN_POSITIVE),
+        None => value,
+    };
     let mut found = Vec::new();
     let step = (hi - lo) / samples as f64;
     let mut x0 = lo;
-    let mut f0 = f(x0);
+    let mut f0 = with_sign(f(x0), end_signs.0);
     for i in 1..=samples {
-        let x1 = if i == samples {
-            hi
+        let (x1, f1) = if i == samples {
+            (hi, with_sign(f(hi), end_signs.1))
         } else {
-            lo + step * i as f64
+            let x = lo + step * i as f64;
+            (x, f(x))
         };
-        let f1 = f(x1);
         if !(f0.is_finite() && f1.is_finite()) {
             return Err((BracketError::NotFinite, x0, x1));
         }

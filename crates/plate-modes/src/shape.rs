@@ -383,16 +383,21 @@ impl Shape {
     }
 
     /// Residuals of the free-edge conditions at `η = +1/2`, each divided by the
-    /// sum of the magnitudes of the terms it is made of (plus `|Y|`, so that the
-    /// rigid mode `Y = 1`, where every term vanishes, is well defined):
-    /// `(|Y'' - sY| / (|Y''| + s|Y| + |Y|), |Y''' - qY'| / (|Y'''| + q|Y'| + |Y|))`.
-    /// The edge at `-1/2` mirrors it by parity.
+    /// sum of the magnitudes of the four terms it is made of (the `α` and `β`
+    /// parts of `Y''` and `sY`, or of `Y'''` and `qY'`), plus `|Y|` so that the
+    /// rigid mode `Y = 1`, where every term vanishes, is well defined. The edge
+    /// at `-1/2` mirrors it by parity.
     pub fn edge_residuals(&self) -> (f64, f64) {
-        let y = self.eval(0.5);
-        let moment =
-            (y.d2 - self.s * y.value).abs() / (y.d2.abs() + self.s * y.value.abs() + y.value.abs());
-        let shear =
-            (y.d3 - self.q * y.d1).abs() / (y.d3.abs() + self.q.abs() * y.d1.abs() + y.value.abs());
-        (moment, shear)
+        let a = self.e_alpha.eval(0.5).scaled(self.c_alpha);
+        let b = self.e_beta.eval(0.5).scaled(self.c_beta);
+        let y = a.plus(b);
+        let moment_terms =
+            a.d2.abs() + b.d2.abs() + self.s * (a.value.abs() + b.value.abs()) + y.value.abs();
+        let shear_terms =
+            a.d3.abs() + b.d3.abs() + self.q.abs() * (a.d1.abs() + b.d1.abs()) + y.value.abs();
+        (
+            (y.d2 - self.s * y.value).abs() / moment_terms,
+            (y.d3 - self.q * y.d1).abs() / shear_terms,
+        )
     }
 }

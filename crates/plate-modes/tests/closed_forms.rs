@@ -168,3 +168,73 @@ fn unphysical_plates_are_typed_errors() {
         Err(ModeError::InvalidHarmonic { m: 0 })
     ));
 }
+
+/// Regression: for very large `α` the rounding of `sin`, `cos` at `jπ/2`
+/// times `(A - s)² ≈ 1e22` flipped the sign of the characteristic function at
+/// a bracket end, and the first antisymmetric mode was dropped. Every interval
+/// `β ∈ [(n-1)π, nπ]` holds exactly one root, parities alternate, and every
+/// shape meets its edge conditions.
+#[test]
+fn huge_alpha_keeps_every_mode() {
+    let plates = [
+        Plate::new(0.05, 1.0, 1e4, 1.0, 500.0, 0.0, 1.0).unwrap(),
+        Plate::new(0.005, 5.0, 6.25e6, 6.25e6, 6.25e6, 0.0, 60.0).unwrap(),
+        Plate::new(0.1, 1.0, 1e4, 1.0, 2000.0, 0.0, 1.0).unwrap(),
+    ];
+    for plate in &plates {
+        let list = modes(plate, 500, 6).unwrap();
+        assert!(list[1].alpha > 8e5, "α = {}", list[1].alpha);
+        for (k, mode) in list.iter().enumerate() {
+            let expected = if k % 2 == 0 {
+                Parity::Symmetric
+            } else {
+                Parity::Antisymmetric
+            };
+            assert_eq!(mode.parity, expected, "n = {}", mode.n);
+            let beta = mode.beta();
+            assert!(
+                beta >= (k as f64 - 1.0) * PI - 1e-9 && beta <= k as f64 * PI + 1e-9,
+                "n = {}: β = {beta}",
+                mode.n
+            );
+            let (moment, shear) = mode.shape.edge_residuals();
+            assert!(
+                moment <= 1e-9 && shear <= 1e-9,
+                "n = {}: {moment:e}, {shear:e}",
+                mode.n
+            );
+        }
+    }
+}
+
+/// Proportions beyond what floating point represents are typed errors, never
+/// NaN or infinite frequencies; tiny but consistent rigidities are fine.
+#[test]
+fn extreme_scales_are_errors_or_exact() {
+    assert!(matches!(
+        Plate::new(1e308, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0),
+        Err(ModeError::OutOfScale { .. })
+    ));
+    assert!(matches!(
+        Plate::new(1.0, 1e-300, 1.0, 1.0, 1.0, 0.0, 1.0),
+        Err(ModeError::OutOfScale { .. })
+    ));
+    assert!(matches!(
+        Plate::new(1.0, 1.0, 5e-324, 1.0, 1.0, 0.0, 1.0),
+        Err(ModeError::OutOfScale { .. })
+    ));
+    assert!(matches!(
+        Plate::new(1.0, 1e4, 1.0, 1.0, 1.0, 0.0, 1.0),
+        Err(ModeError::OutOfScale { .. })
+    ));
+    // Rigidities of 1e-90 with ρ = 1e-90 have the frequencies of 1 and 1.
+    let tiny = Plate::new(1.0, 1.0, 1e-90, 1e-90, 1e-90, 0.0, 1e-90).unwrap();
+    let unit = Plate::new(1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0).unwrap();
+    for (a, b) in modes(&tiny, 1, 4)
+        .unwrap()
+        .iter()
+        .zip(modes(&unit, 1, 4).unwrap())
+    {
+        assert!((a.omega - b.omega).abs() <= 1e-12 * b.omega);
+    }
+}
