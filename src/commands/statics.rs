@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::cli::StaticsArgs;
-use crate::config::{self, Scenario};
+use crate::config::{self, Scenario, display_number};
 use crate::output::write_atomically;
 use crate::statics::{PointStatics, point_statics};
 use quasistatic::PointLines;
@@ -89,11 +89,12 @@ fn write_line_csv(lines: &[PointLines], samples: usize, w: &mut impl Write) -> s
         for l in lines {
             writeln!(
                 w,
-                "{x},{},{},{},{}",
-                l.point.y,
-                l.deflection.eval(x),
-                l.moment_x.eval(x),
-                l.moment_y.eval(x)
+                "{},{},{},{},{}",
+                display_number(x),
+                display_number(l.point.y),
+                display_number(l.deflection.eval(x)),
+                display_number(l.moment_x.eval(x)),
+                display_number(l.moment_y.eval(x))
             )?;
         }
     }

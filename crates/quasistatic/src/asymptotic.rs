@@ -19,9 +19,27 @@
 
 use std::f64::consts::PI;
 
-/// `φ` reduced to `[0, 2π)`.
+/// `φ` reduced to `[0, 2π)`. The arguments used here lie within a few
+/// periods, so a loop of additions is cheaper than a floating-point remainder.
 fn reduce(phi: f64) -> f64 {
-    phi.rem_euclid(2.0 * PI)
+    const TAU: f64 = 2.0 * PI;
+    if !phi.is_finite() {
+        return f64::NAN;
+    }
+    if (0.0..TAU).contains(&phi) {
+        return phi;
+    }
+    if phi.abs() > 64.0 * TAU {
+        return phi.rem_euclid(TAU);
+    }
+    let mut t = phi;
+    while t < 0.0 {
+        t += TAU;
+    }
+    while t >= TAU {
+        t -= TAU;
+    }
+    t
 }
 
 /// `Σ_{m>=1} sin(mφ)/m³ = π²φ/6 - πφ²/4 + φ³/12` on `[0, 2π]`.
