@@ -108,25 +108,6 @@ struct RawSolver {
     series_tolerance: Option<f64>,
 }
 
-/// The bridge deck of `[bridge]`, in the config's own consistent units.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BridgeConfig {
-    /// `span`: `a`, between the simple supports.
-    pub span: f64,
-    /// `width`: `b`, between the free edges.
-    pub width: f64,
-    /// `dx`: `D_x`, longitudinal flexural rigidity.
-    pub dx: f64,
-    /// `dy`: `D_y`, transverse flexural rigidity.
-    pub dy: f64,
-    /// `h`: `H = D_1 + 2 D_xy`, effective torsional rigidity.
-    pub h: f64,
-    /// `d1`: `D_1`, coupling rigidity (default 0, the paper's `ν = 0`).
-    pub d1: f64,
-    /// `rho`: `ρ`, mass per unit area.
-    pub rho: f64,
-}
-
 /// The numerics of `[solver]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverConfig {
@@ -171,9 +152,8 @@ const EDGE_ROUNDING: f64 = 1e-9;
 pub struct Scenario {
     /// `title`: a free-text name of the case, used in reports.
     pub title: Option<String>,
-    /// `[bridge]`.
-    pub bridge: BridgeConfig,
-    /// The plate built from `[bridge]`.
+    /// The plate of `[bridge]` (`span`, `width`, `dx`, `dy`, `h`, `d1` with
+    /// default 0, `rho`), in the config's own consistent units.
     pub plate: Plate,
     /// `[load]`.
     pub load: LoadConfig,
@@ -353,7 +333,7 @@ pub fn display_number(value: f64) -> String {
 }
 
 /// The plate's own checks, named by their config keys.
-fn plate_error(error: ModeError, bridge: &BridgeConfig) -> ConfigError {
+fn plate_error(error: ModeError, span: f64, width: f64) -> ConfigError {
     let key = |name: &str| {
         name.split(" / ")
             .map(|part| format!("bridge.{part}"))
@@ -401,8 +381,8 @@ fn plate_error(error: ModeError, bridge: &BridgeConfig) -> ConfigError {
             "bridge",
             format!(
                 "(span {}, width {})",
-                display_number(bridge.span),
-                display_number(bridge.width)
+                display_number(span),
+                display_number(width)
             ),
             other.to_string(),
         ),
@@ -438,16 +418,8 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     )?;
     let rho = positive("bridge.rho", "the mass per unit area rho", bridge.rho)?;
     let d1 = bridge.d1.unwrap_or(0.0);
-    let bridge = BridgeConfig {
-        span,
-        width,
-        dx,
-        dy,
-        h,
-        d1,
-        rho,
-    };
-    let plate = Plate::new(span, width, dx, dy, h, d1, rho).map_err(|e| plate_error(e, &bridge))?;
+    let plate =
+        Plate::new(span, width, dx, dy, h, d1, rho).map_err(|e| plate_error(e, span, width))?;
 
     let solver = raw.solver.unwrap_or_default();
     let listed = match solver.m {
@@ -497,11 +469,10 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
             "must be a number in (0, 1e-3]",
         ));
     }
-    let load = validate_load(raw.load.unwrap_or_default(), &bridge)?;
+    let load = validate_load(raw.load.unwrap_or_default(), &plate)?;
     let output = validate_output(raw.output.unwrap_or_default())?;
     Ok(Scenario {
         title: raw.title,
-        bridge,
         plate,
         load,
         output,
@@ -513,7 +484,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     })
 }
 
-fn validate_load(raw: RawLoad, bridge: &BridgeConfig) -> Result<LoadConfig, ConfigError> {
+fn validate_load(raw: RawLoad, plate: &Plate) -> Result<LoadConfig, ConfigError> {
     let lane = raw.lane.unwrap_or(0.0);
     if !(lane.is_finite() && lane.abs() <= 0.5) {
         return Err(out_of_range(
@@ -530,7 +501,7 @@ fn validate_load(raw: RawLoad, bridge: &BridgeConfig) -> Result<LoadConfig, Conf
             "must be e/a with 0 < e/a < 0.5 (a square patch of side 2e shorter than the span)",
         ));
     }
-    let half_width = patch * bridge.span / bridge.width;
+    let half_width = patch * plate.span() / plate.width();
     let reach = lane.abs() + half_width;
     if reach > 0.5 * (1.0 + EDGE_ROUNDING) {
         return Err(out_of_range(
@@ -590,13 +561,13 @@ mod tests {
         let s = parse_with(&[]).unwrap();
         assert_eq!(s.solver.harmonics, vec![1]);
         assert_eq!(s.solver.modes_per_harmonic, 5);
-        assert_eq!(s.bridge.d1, 0.0);
+        assert_eq!(s.plate.d1(), 0.0);
     }
 
     #[test]
     fn override_replaces_and_adds_keys() {
         let s = parse_with(&["bridge.d1=0.3", "solver.m=[3, 1]", "title=slab"]).unwrap();
-        assert_eq!(s.bridge.d1, 0.3);
+        assert_eq!(s.plate.d1(), 0.3);
         assert_eq!(s.solver.harmonics, vec![1, 3]);
         assert_eq!(s.title.as_deref(), Some("slab"));
     }

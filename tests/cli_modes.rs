@@ -1,35 +1,19 @@
 //! `bridgedyn modes` end to end: outputs, overrides, errors and exit codes.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{bridgedyn, json_array, scratch_dir};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-fn bridgedyn() -> Command {
-    let mut cmd = Command::cargo_bin("bridgedyn").unwrap();
-    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
-    cmd
-}
-
 fn modes_json(args: &[&str]) -> Vec<Value> {
-    let out = bridgedyn()
-        .arg("modes")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
-    doc["modes"].as_array().unwrap().clone()
+    json_array("modes", args, "modes")
 }
 
 /// A config file in the test scratch folder.
 fn scratch_config(name: &str, text: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let path = scratch_dir("cli_modes").join(name);
     std::fs::write(&path, text).unwrap();
     path
 }

@@ -1,37 +1,19 @@
 //! `bridgedyn statics` end to end: the JSON contract, the influence-line CSV,
 //! equilibrium and symmetry through the command line, and errors.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{bridgedyn, json_array, scratch_dir};
 use plate_modes::ritz::gauss_legendre;
 use serde_json::Value;
 use std::path::PathBuf;
 
-fn bridgedyn() -> Command {
-    let mut cmd = Command::cargo_bin("bridgedyn").unwrap();
-    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
-    cmd
-}
-
 fn statics_json(args: &[&str]) -> Vec<Value> {
-    let out = bridgedyn()
-        .arg("statics")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
-    doc["points"].as_array().unwrap().clone()
+    json_array("statics", args, "points")
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_statics");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    scratch_dir("cli_statics").join(name)
 }
 
 fn number(v: &Value, key: &str) -> f64 {

@@ -201,19 +201,19 @@ fn write_table(
     rows: &[ModeRow],
     out: &mut impl Write,
 ) -> std::io::Result<()> {
-    let b = &scenario.bridge;
+    let b = &scenario.plate;
     let title = scenario.title.as_deref().unwrap_or(origin);
     writeln!(out, "# {title}")?;
     writeln!(
         out,
         "# a = {}, b = {}, Dx = {}, Dy = {}, H = {}, D1 = {}, rho = {}",
-        display_number(b.span),
-        display_number(b.width),
-        display_number(b.dx),
-        display_number(b.dy),
-        display_number(b.h),
-        display_number(b.d1),
-        display_number(b.rho)
+        display_number(b.span()),
+        display_number(b.width()),
+        display_number(b.dx()),
+        display_number(b.dy()),
+        display_number(b.h()),
+        display_number(b.d1()),
+        display_number(b.rho())
     )?;
     let verify = rows
         .iter()

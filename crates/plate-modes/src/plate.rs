@@ -61,9 +61,9 @@ impl Plate {
     /// density, a positive torsional rigidity `D_xy = (H - D_1)/2`, and
     /// `0 <= D_1 < sqrt(D_x D_y)`, so that the strain energy is positive
     /// definite and every frequency is real and positive. Values must also lie
-    /// within `[MIN_VALUE, MAX_VALUE]`, `b/a` within `[1e-3, 1e3]` and
-    /// `D_x/D_y` within `[1e-8, 1e8]` and `H/D_y` within `[1e-16, 1e8]`, so that every harmonic up to
-    /// `m = 500` stays representable.
+    /// within `[MIN_VALUE, MAX_VALUE]`, `b/a` within `[1e-3, 1e3]`, `D_x/D_y`
+    /// within `[1e-8, 1e8]` and `H/D_y` within `[1e-16, 1e8]`, so that every
+    /// harmonic up to `m = 500` stays representable.
     pub fn new(
         span: f64,
         width: f64,
@@ -84,15 +84,6 @@ impl Plate {
             if !(value.is_finite() && value > 0.0) {
                 return Err(ModeError::NotPositive { name, value });
             }
-        }
-        for (name, value) in [
-            ("span", span),
-            ("width", width),
-            ("dx", dx),
-            ("dy", dy),
-            ("h", h),
-            ("rho", rho),
-        ] {
             if !(MIN_VALUE..=MAX_VALUE).contains(&value) {
                 return Err(ModeError::OutOfScale {
                     name,
