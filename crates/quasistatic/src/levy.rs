@@ -332,3 +332,50 @@ impl StripSolution {
         (self.operator.s, self.operator.q)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// For any κ, however large: the line-load solution is finite, meets both
+    /// free-edge conditions, and its third derivative jumps by the unit load
+    /// across the load line (the defining property of the Green's function).
+    #[test]
+    fn strip_solution_holds_for_any_kappa() {
+        let plates = [
+            Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap(),
+            Plate::new(1.0, 1.0, 1.0, 1.0, 1.0, 0.3, 1.0).unwrap(),
+            Plate::new(1.0, 1.5, 2.0, 1.0, 3.0, 0.2, 1.0).unwrap(),
+        ];
+        for plate in &plates {
+            let ratios = Ratios::of(plate);
+            for kappa in [0.3, 3.0, 300.0, 3e4, 3e6] {
+                let op = StripOperator::with_kappa(ratios, kappa);
+                let solution = op.solve(0.3, 0.0);
+                let (s, q) = solution.edge_parameters();
+                for eta in [0.5, -0.5] {
+                    let u = solution.eval(eta);
+                    assert!(u.value.is_finite() && u.d3.is_finite());
+                    // Scale: the magnitudes of the particular and homogeneous
+                    // parts whose sum the conditions cancel.
+                    let mut parts = vec![op.particular(0.3, 0.0, eta)];
+                    for (c, b) in solution.amplitudes.iter().zip(op.homogeneous(eta)) {
+                        parts.push(b.map(|v| c * v));
+                    }
+                    let moment: f64 = parts.iter().map(|p| p[2].abs() + s * p[0].abs()).sum();
+                    let shear: f64 = parts.iter().map(|p| p[3].abs() + q * p[1].abs()).sum();
+                    assert!((u.d2 - s * u.value).abs() <= 1e-13 * moment, "κ = {kappa}");
+                    assert!((u.d3 - q * u.d1).abs() <= 1e-13 * shear, "κ = {kappa}");
+                }
+                // Offsets well inside the layer of width 1/μ around the load.
+                let delta = 1e-9 / kappa;
+                let (above, below) = (solution.eval(0.3 + delta), solution.eval(0.3 - delta));
+                assert!(
+                    (above.d3 - below.d3 - 1.0).abs() <= 1e-6,
+                    "κ = {kappa}: jump {}",
+                    above.d3 - below.d3
+                );
+            }
+        }
+    }
+}
