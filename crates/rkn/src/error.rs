@@ -1,0 +1,21 @@
+//! Typed errors of the integrators.
+
+/// Why an integration stopped short.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RknError {
+    /// The adaptive step fell below what the time can resolve.
+    #[error("step size underflow at t = {t}: the error control asked for h = {h:e}")]
+    StepTooSmall { t: f64, h: f64 },
+
+    /// The system returned a non-finite acceleration.
+    #[error("the accelerations became non-finite at t = {t}")]
+    NonFinite { t: f64 },
+
+    /// More steps than allowed.
+    #[error("more than {max_steps} steps before t = {t}")]
+    TooManySteps { t: f64, max_steps: usize },
+
+    /// Inputs that cannot be integrated.
+    #[error("invalid integration input: {reason}")]
+    InvalidInput { reason: &'static str },
+}
