@@ -35,7 +35,30 @@ pub enum Command {
     /// Static influence coefficients at the midspan output points.
     #[command(long_about = STATICS_ABOUT, after_help = EXIT_CODES)]
     Statics(StaticsArgs),
+    /// One crossing of the sprung load: time histories and peak amplifications.
+    #[command(long_about = RUN_ABOUT, after_help = EXIT_CODES)]
+    Run(RunArgs),
 }
+
+const RUN_ABOUT: &str = "One crossing of the sprung load: time histories and peak amplifications.
+
+The load (a sprung mass on a square patch, [load]) crosses the span along the
+lane from x = 0 to x = a; the plate starts at rest and the mass at
+z = delta3 M g / k with zero velocity. Give the vehicle either by the paper's
+parameters, speed_parameter (alpha = vT/2a), frequency_ratio (delta1 =
+omega/p11, 0 for a constant force), mass_ratio (delta2 = M/(rho a b)) and
+initial_oscillation (delta3, default 0), or physically, mass, stiffness, speed
+and initial_displacement (default 0), in the config's units; g defaults to
+9.81. bridge.model = \"beam\" uses beam theory instead of the plate.
+
+By default the paper's scheme integrates: fixed RKN4 steps of solver.step
+(default 0.1) times the shortest retained period; solver.tolerance selects the
+adaptive RKN6(4) pair. Peaks are found on the continuous solution.
+
+It prints the peaks: R/(Mg) and, per output point, AFD and AFM (eqs. 18-19:
+responses over the signed static extremes under Mg) with the load positions
+x/a where they occur. -o writes the time histories as MCAP for Foxglove
+(/vehicle, /midspan, /modes); --summary writes the JSON summary.";
 
 const STATICS_ABOUT: &str = "Static influence coefficients at the midspan output points.
 
@@ -89,6 +112,28 @@ pub struct StaticsArgs {
     /// Load positions in the --line CSV, evenly spaced from x/a = 0 to 1.
     #[arg(long, value_name = "N", default_value_t = 201)]
     pub line_samples: usize,
+}
+
+/// `bridgedyn run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Write the time histories to this MCAP file (channels /vehicle,
+    /// /midspan, /modes; log time = simulated time in ns).
+    #[arg(short = 'o', long = "output", value_name = "OUT.mcap")]
+    pub output: Option<PathBuf>,
+
+    /// Write the JSON summary of the peaks to this file.
+    #[arg(long, value_name = "OUT.json")]
+    pub summary: Option<PathBuf>,
+
+    /// Print the JSON summary instead of a table: {"interaction_force":
+    /// {"max", "min", "x_at_max", "x_at_min"}, "points": [{"y", "afd_max",
+    /// "afm_max", "x_at_afd_max", "x_at_afm_max", ...}], "contact_lost", ...}.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options shared by every command that reads a config.

@@ -80,6 +80,15 @@ struct RawConfig {
 struct RawLoad {
     lane: Option<f64>,
     patch: Option<f64>,
+    speed_parameter: Option<f64>,
+    frequency_ratio: Option<f64>,
+    mass_ratio: Option<f64>,
+    initial_oscillation: Option<f64>,
+    mass: Option<f64>,
+    stiffness: Option<f64>,
+    speed: Option<f64>,
+    initial_displacement: Option<f64>,
+    g: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -91,6 +100,7 @@ struct RawOutput {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawBridge {
+    model: Option<String>,
     span: Option<f64>,
     width: Option<f64>,
     dx: Option<f64>,
@@ -106,6 +116,8 @@ struct RawSolver {
     m: Option<OneOrMany>,
     n: Option<i64>,
     series_tolerance: Option<f64>,
+    step: Option<f64>,
+    tolerance: Option<f64>,
 }
 
 /// The numerics of `[solver]`.
@@ -118,6 +130,8 @@ pub struct SolverConfig {
     /// `series_tolerance`: target of the static influence series, relative
     /// to each influence line's scale (default `1e-10`).
     pub series_tolerance: f64,
+    /// `step` or `tolerance`: how the crossing is integrated.
+    pub integration: Integration,
 }
 
 /// The moving load of `[load]`.
@@ -128,6 +142,52 @@ pub struct LoadConfig {
     /// `patch`: `e/a`, half the side of the square contact patch (default
     /// 0.025, the value assumed throughout: the paper does not give it).
     pub patch: f64,
+    /// The sprung vehicle, in one of its two forms (absent for commands that
+    /// need no vehicle).
+    pub vehicle: Option<Vehicle>,
+    /// `g`: acceleration due to gravity, in the config's units (default 9.81).
+    pub g: f64,
+}
+
+/// The sprung mass: the paper's nondimensional parameters or physical values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Vehicle {
+    /// `speed_parameter` α = vT/2a, `frequency_ratio` δ1 = ω/p11,
+    /// `mass_ratio` δ2 = M/(ρab), `initial_oscillation` δ3 (z₀ = δ3 Mg/k).
+    Nondimensional {
+        speed_parameter: f64,
+        frequency_ratio: f64,
+        mass_ratio: f64,
+        initial_oscillation: f64,
+    },
+    /// `mass` M, `stiffness` k, `speed` v, `initial_displacement` z₀, in the
+    /// config's units.
+    Physical {
+        mass: f64,
+        stiffness: f64,
+        speed: f64,
+        initial_displacement: f64,
+    },
+}
+
+/// Which bridge theory `bridge.model` selects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BridgeModel {
+    /// The orthotropic plate (default).
+    Plate,
+    /// A simply supported Euler-Bernoulli beam with `EI = dx · width` and mass
+    /// per length `rho · width`.
+    Beam,
+}
+
+/// The time integration of `[solver]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integration {
+    /// The paper's scheme: fixed RKN4 steps of `step` times the shortest
+    /// retained period (`solver.step`, default 0.1).
+    PaperFixed { step: f64 },
+    /// The adaptive RKN6(4) pair at `solver.tolerance`.
+    Adaptive { tolerance: f64 },
 }
 
 /// The response points of `[output]`.
@@ -144,6 +204,10 @@ pub const DEFAULT_PATCH: f64 = 0.025;
 pub const DEFAULT_POINTS: [f64; 3] = [-0.45, 0.0, 0.45];
 /// The default `solver.series_tolerance`.
 pub const DEFAULT_SERIES_TOLERANCE: f64 = 1e-10;
+/// The default `solver.step`: the paper's tenth of the shortest period.
+pub const DEFAULT_STEP: f64 = 0.1;
+/// The largest `load.speed_parameter` accepted.
+pub const MAX_SPEED_PARAMETER: f64 = 10.0;
 /// Rounding allowed when a patch touches a free edge.
 const EDGE_ROUNDING: f64 = 1e-9;
 
@@ -155,6 +219,10 @@ pub struct Scenario {
     /// The plate of `[bridge]` (`span`, `width`, `dx`, `dy`, `h`, `d1` with
     /// default 0, `rho`), in the config's own consistent units.
     pub plate: Plate,
+    /// `bridge.model`: `"plate"` (default) or `"beam"`.
+    pub model: BridgeModel,
+    /// The configuration after the overrides, as TOML, for the record.
+    pub resolved: String,
     /// `[load]`.
     pub load: LoadConfig,
     /// `[output]`.
@@ -190,7 +258,9 @@ pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Scenario,
                 message: friendly(e.message()),
             })?;
     }
-    validate(raw)
+    let mut scenario = validate(raw)?;
+    scenario.resolved = toml::to_string(&table).unwrap_or_default();
+    Ok(scenario)
 }
 
 /// `origin:line:column: message` for a TOML error.
@@ -469,17 +539,61 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
             "must be a number in (0, 1e-3]",
         ));
     }
+    let model = match bridge.model.as_deref() {
+        None | Some("plate") => BridgeModel::Plate,
+        Some("beam") => BridgeModel::Beam,
+        Some(other) => {
+            return Err(out_of_range(
+                "bridge.model",
+                format!("{other:?}"),
+                "must be \"plate\" or \"beam\"",
+            ));
+        }
+    };
     let load = validate_load(raw.load.unwrap_or_default(), &plate)?;
     let output = validate_output(raw.output.unwrap_or_default())?;
+    let integration = match (solver.step, solver.tolerance) {
+        (Some(_), Some(_)) => {
+            return Err(out_of_range(
+                "solver.tolerance",
+                "(set)",
+                "give solver.step (the paper's fixed RKN4) or solver.tolerance (the adaptive pair), not both",
+            ));
+        }
+        (_, Some(tolerance)) => {
+            if !(tolerance.is_finite() && (1e-14..=1e-2).contains(&tolerance)) {
+                return Err(out_of_range(
+                    "solver.tolerance",
+                    display_number(tolerance),
+                    "must lie in [1e-14, 1e-2]",
+                ));
+            }
+            Integration::Adaptive { tolerance }
+        }
+        (step, None) => {
+            let step = step.unwrap_or(DEFAULT_STEP);
+            if !(step.is_finite() && step > 0.0 && step <= 1.0) {
+                return Err(out_of_range(
+                    "solver.step",
+                    display_number(step),
+                    "must be a fraction of the shortest retained period in (0, 1]",
+                ));
+            }
+            Integration::PaperFixed { step }
+        }
+    };
     Ok(Scenario {
         title: raw.title,
         plate,
+        model,
+        resolved: String::new(),
         load,
         output,
         solver: SolverConfig {
             harmonics,
             modes_per_harmonic: n as u32,
             series_tolerance,
+            integration,
         },
     })
 }
@@ -513,7 +627,163 @@ fn validate_load(raw: RawLoad, plate: &Plate) -> Result<LoadConfig, ConfigError>
             ),
         ));
     }
-    Ok(LoadConfig { lane, patch })
+    let g = raw.g.unwrap_or(9.81);
+    if !(g.is_finite() && g > 0.0) {
+        return Err(out_of_range(
+            "load.g",
+            display_number(g),
+            "must be a positive finite number",
+        ));
+    }
+    let vehicle = validate_vehicle(&raw)?;
+    Ok(LoadConfig {
+        lane,
+        patch,
+        vehicle,
+        g,
+    })
+}
+
+/// The vehicle in exactly one of its two forms.
+fn validate_vehicle(raw: &RawLoad) -> Result<Option<Vehicle>, ConfigError> {
+    let nondimensional = [
+        ("load.speed_parameter", raw.speed_parameter),
+        ("load.frequency_ratio", raw.frequency_ratio),
+        ("load.mass_ratio", raw.mass_ratio),
+        ("load.initial_oscillation", raw.initial_oscillation),
+    ];
+    let physical = [
+        ("load.mass", raw.mass),
+        ("load.stiffness", raw.stiffness),
+        ("load.speed", raw.speed),
+        ("load.initial_displacement", raw.initial_displacement),
+    ];
+    let first = |keys: &[(&'static str, Option<f64>)]| {
+        keys.iter().find(|(_, v)| v.is_some()).map(|(k, _)| *k)
+    };
+    let finite = |key: &str, value: f64| {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(out_of_range(
+                key,
+                display_number(value),
+                "must be a finite number",
+            ))
+        }
+    };
+    let required = |key: &'static str, value: Option<f64>, meaning: &'static str| {
+        value.ok_or(ConfigError::Missing { key, meaning })
+    };
+    match (first(&nondimensional), first(&physical)) {
+        (None, None) => Ok(None),
+        (Some(a), Some(b)) => Err(ConfigError::OutOfRange {
+            key: b.to_string(),
+            value: "(set)".into(),
+            expected: format!(
+                "give the vehicle either by the paper's parameters (speed_parameter, frequency_ratio, \
+                 mass_ratio, initial_oscillation) or physically (mass, stiffness, speed, \
+                 initial_displacement), not both: {a} is set too"
+            ),
+        }),
+        (Some(_), None) => {
+            let alpha = required(
+                "load.speed_parameter",
+                raw.speed_parameter,
+                "the speed parameter alpha = vT/2a",
+            )?;
+            let delta1 = required(
+                "load.frequency_ratio",
+                raw.frequency_ratio,
+                "the frequency ratio delta1 = omega/p11 (0 for a constant force)",
+            )?;
+            let delta2 = required(
+                "load.mass_ratio",
+                raw.mass_ratio,
+                "the mass ratio delta2 = M/(rho a b)",
+            )?;
+            let delta3 = finite(
+                "load.initial_oscillation",
+                raw.initial_oscillation.unwrap_or(0.0),
+            )?;
+            if !(alpha.is_finite() && alpha > 0.0 && alpha <= MAX_SPEED_PARAMETER) {
+                return Err(out_of_range(
+                    "load.speed_parameter",
+                    display_number(alpha),
+                    format!("must lie in (0, {MAX_SPEED_PARAMETER}]"),
+                ));
+            }
+            if !(delta1.is_finite() && delta1 >= 0.0) {
+                return Err(out_of_range(
+                    "load.frequency_ratio",
+                    display_number(delta1),
+                    "must be a finite number >= 0",
+                ));
+            }
+            if !(delta2.is_finite() && delta2 > 0.0) {
+                return Err(out_of_range(
+                    "load.mass_ratio",
+                    display_number(delta2),
+                    "must be a positive finite number",
+                ));
+            }
+            if delta1 == 0.0 && delta3 != 0.0 {
+                return Err(out_of_range(
+                    "load.initial_oscillation",
+                    display_number(delta3),
+                    "must be 0 when load.frequency_ratio = 0 (a moving constant force has no spring)",
+                ));
+            }
+            Ok(Some(Vehicle::Nondimensional {
+                speed_parameter: alpha,
+                frequency_ratio: delta1,
+                mass_ratio: delta2,
+                initial_oscillation: delta3,
+            }))
+        }
+        (None, Some(_)) => {
+            let mass = required("load.mass", raw.mass, "the sprung mass M")?;
+            let stiffness = required(
+                "load.stiffness",
+                raw.stiffness,
+                "the spring constant k (0 for a constant force)",
+            )?;
+            let speed = required("load.speed", raw.speed, "the speed v")?;
+            let z0 = finite(
+                "load.initial_displacement",
+                raw.initial_displacement.unwrap_or(0.0),
+            )?;
+            for (key, value) in [("load.mass", mass), ("load.speed", speed)] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(out_of_range(
+                        key,
+                        display_number(value),
+                        "must be a positive finite number",
+                    ));
+                }
+            }
+            if !(stiffness.is_finite() && stiffness >= 0.0) {
+                return Err(out_of_range(
+                    "load.stiffness",
+                    display_number(stiffness),
+                    "must be a finite number >= 0",
+                ));
+            }
+            if stiffness == 0.0 && z0 != 0.0 {
+                return Err(out_of_range(
+                    "load.initial_displacement",
+                    display_number(z0),
+                    "must be 0 when load.stiffness = 0 (a moving constant force has no spring)",
+                ));
+            }
+            Ok(Some(Vehicle::Physical {
+                mass,
+                stiffness,
+                speed,
+                initial_displacement: z0,
+            }))
+        }
+    }
 }
 
 fn validate_output(raw: RawOutput) -> Result<OutputConfig, ConfigError> {

@@ -32,6 +32,10 @@ pub enum Error {
     #[error("static influence series: {0}")]
     Statics(#[from] QuasistaticError),
 
+    /// The time integration failed.
+    #[error("time integration: {0}")]
+    Integration(rkn::RknError),
+
     /// A command-line option out of its range.
     #[error("{0}")]
     Usage(String),
@@ -64,6 +68,8 @@ impl Error {
             Self::Config(_) | Self::Output { .. } | Self::Usage(_) => exit::USAGE,
             Self::Statics(QuasistaticError::NotConverged { .. }) => exit::NUMERICAL,
             Self::Statics(_) => exit::USAGE,
+            Self::Integration(rkn::RknError::InvalidInput { .. }) => exit::USAGE,
+            Self::Integration(_) => exit::NUMERICAL,
             Self::Modes(ModeError::NoRootInBracket { .. } | ModeError::RitzFailed { .. })
             | Self::VerificationFailed { .. } => exit::NUMERICAL,
             Self::Modes(_) => exit::USAGE,

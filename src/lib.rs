@@ -6,12 +6,15 @@
 //! later modules) the Runge-Kutta-Nyström integration. The binary is a thin shell around
 //! [`run`].
 
+pub mod bridge;
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod crossing;
 mod error;
 pub mod output;
 pub mod statics;
+pub mod summary;
 
 pub use error::{Error, exit};
 
@@ -20,5 +23,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
     match &cli.command {
         cli::Command::Modes(args) => commands::modes::run(args, out),
         cli::Command::Statics(args) => commands::statics::run(args, out),
+        cli::Command::Run(args) => commands::run::run(args, out),
     }
 }

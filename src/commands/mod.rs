@@ -1,4 +1,5 @@
 //! One module per verb.
 
 pub mod modes;
+pub mod run;
 pub mod statics;

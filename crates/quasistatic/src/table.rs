@@ -85,11 +85,16 @@ pub struct Extreme {
     pub x0: f64,
 }
 
-/// The extreme of `line` over `x₀/a ∈ [0, 1]`: the best of 512 samples,
-/// refined by golden-section search on `|δ|` to `1e-12` in `x₀/a`.
+/// The extreme of `line` over `x₀/a ∈ [0, 1]`: see [`extreme_of`].
 pub fn static_extreme(line: &InfluenceLine) -> Extreme {
+    extreme_of(|x| line.eval(x))
+}
+
+/// The value of largest magnitude of `f` over `x ∈ [0, 1]`, sign kept: the
+/// best of 512 samples, refined by golden-section search on `|f|` to `1e-12`.
+pub fn extreme_of(f: impl Fn(f64) -> f64) -> Extreme {
     const SAMPLES: usize = 512;
-    let magnitude = |x: f64| line.eval(x).abs();
+    let magnitude = |x: f64| f(x).abs();
     let (mut best, mut best_value) = (0.0, magnitude(0.0));
     for i in 1..=SAMPLES {
         let x = i as f64 / SAMPLES as f64;
@@ -126,8 +131,5 @@ pub fn static_extreme(line: &InfluenceLine) -> Extreme {
     } else {
         best
     };
-    Extreme {
-        value: line.eval(x0),
-        x0,
-    }
+    Extreme { value: f(x0), x0 }
 }

@@ -47,3 +47,5 @@ pub fn write_atomically(
     }
     Ok(())
 }
+
+pub mod mcap;

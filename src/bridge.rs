@@ -1,0 +1,247 @@
+//! The bridge as the crossing sees it: its retained modes, eq. (3), and its
+//! static influence lines at the output points, eqs. (11)-(12).
+//!
+//! For the plate, mode `j` is `Y_j(y) sin(k_j x)` from `plate-modes`. Its
+//! load factor is `f_j = sinc(k_j e) (1/2e) ∫ Y_j dy` over the patch and its
+//! norm `K_j = (1/2) ∫ Y_j² dη` (PHYSICS.md). For the beam, the modes are
+//! `sin(k_j x)`, `j = 1..N`: the plate formulas with `Y ≡ 1`, `K = 1/2`,
+//! `f = sinc(k e)`, which is an Euler-Bernoulli beam with `EI = D_x b` and
+//! mass `ρ b` per length; its statics are closed form (the beam strip sums of
+//! `quasistatic::asymptotic`), per unit width so that they compare with the
+//! plate's.
+
+use crate::Error;
+use crate::config::{BridgeModel, Scenario};
+use crate::statics::MAX_SERIES_TERMS;
+use plate_modes::modes;
+use quasistatic::asymptotic::beam_strip_sum;
+use quasistatic::{
+    Extreme, InfluenceTable, Patch, Point, SeriesParams, extreme_of, influence_lines,
+    static_extreme,
+};
+use std::f64::consts::PI;
+
+/// One retained mode, reduced to what the crossing needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalTerm {
+    /// Harmonic number along the span.
+    pub m: u32,
+    /// Rank within the harmonic.
+    pub n: u32,
+    /// Circular frequency `p_j`.
+    pub omega: f64,
+    /// `f_j / K_j`, so that the modal force per unit `R` is
+    /// `(f_j / K_j) sin(k_j v t) / (ρ a b)` (eq. 7 with its `ρ`).
+    pub load_over_norm: f64,
+    /// `Y_j(c)`: the shape on the lane, for the spring's end, eq. (8).
+    pub lane_shape: f64,
+    /// `Y_j(y_i) sin(k_j a/2)` at each output point.
+    pub deflection_shape: Vec<f64>,
+    /// `(D_x k_j² Y_j - D_1 Y_j''/b²) sin(k_j a/2)` at each output point: the
+    /// moment `M_x` per unit modal coordinate.
+    pub moment_shape: Vec<f64>,
+}
+
+/// The retained modes and the fundamental of the bridge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalBasis {
+    /// Modes, ordered by frequency.
+    pub terms: Vec<ModalTerm>,
+    /// `p_11`, the fundamental circular frequency (`T = 2π / p_11`).
+    pub fundamental: f64,
+}
+
+impl ModalBasis {
+    /// The modes of the scenario: for the plate, `solver.n` per harmonic of
+    /// `solver.m`; for the beam, harmonics `1..=N` with `N` the same count.
+    pub fn build(scenario: &Scenario) -> Result<Self, Error> {
+        let plate = &scenario.plate;
+        let (a, b) = (plate.span(), plate.width());
+        let e = scenario.load.patch * a;
+        let lane = scenario.load.lane;
+        let half_width = e / b;
+        let points = &scenario.output.points;
+        let sinc = |k: f64| {
+            if k * e == 0.0 {
+                1.0
+            } else {
+                (k * e).sin() / (k * e)
+            }
+        };
+        let mut terms = Vec::new();
+        match scenario.model {
+            BridgeModel::Plate => {
+                let count = scenario.solver.modes_per_harmonic as usize;
+                for &m in &scenario.solver.harmonics {
+                    let k = f64::from(m) * PI / a;
+                    let midspan = (k * a / 2.0).sin();
+                    for mode in modes(plate, m, count)? {
+                        let shape = &mode.shape;
+                        let f = sinc(k) * shape.patch_average(lane, half_width)?;
+                        terms.push(ModalTerm {
+                            m,
+                            n: mode.n,
+                            omega: mode.omega,
+                            load_over_norm: f / shape.k(),
+                            lane_shape: shape.eval(lane).value,
+                            deflection_shape: points
+                                .iter()
+                                .map(|&y| shape.eval(y).value * midspan)
+                                .collect(),
+                            moment_shape: points
+                                .iter()
+                                .map(|&y| {
+                                    let v = shape.eval(y);
+                                    (plate.dx() * k * k * v.value - plate.d1() * v.d2 / (b * b))
+                                        * midspan
+                                })
+                                .collect(),
+                        });
+                    }
+                }
+                terms.sort_by(|x, y| x.omega.total_cmp(&y.omega));
+            }
+            BridgeModel::Beam => {
+                let count =
+                    scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
+                let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
+                for m in 1..=count as u32 {
+                    let k = f64::from(m) * PI / a;
+                    let midspan = (k * a / 2.0).sin();
+                    terms.push(ModalTerm {
+                        m,
+                        n: 1,
+                        omega: k * k * speed_of_bending,
+                        load_over_norm: sinc(k) / 0.5,
+                        lane_shape: 1.0,
+                        deflection_shape: vec![midspan; points.len()],
+                        moment_shape: vec![plate.dx() * k * k * midspan; points.len()],
+                    });
+                }
+            }
+        }
+        let fundamental = match scenario.model {
+            BridgeModel::Plate => modes(plate, 1, 1)?[0].omega,
+            BridgeModel::Beam => (PI / a).powi(2) * (plate.dx() / plate.rho()).sqrt(),
+        };
+        Ok(Self { terms, fundamental })
+    }
+}
+
+/// A static influence line along the lane, `x₀/a ↦ δ`.
+#[derive(Debug, Clone)]
+pub enum StaticLine {
+    /// The plate's Lévy series, tabulated.
+    Plate(InfluenceTable),
+    /// The beam's closed form `scale · Σ sin mθ₀ sin mθ sinc mε / m^p`.
+    Beam {
+        scale: f64,
+        power: u32,
+        epsilon: f64,
+    },
+}
+
+impl StaticLine {
+    /// The coefficient with the load at `x₀/a` (midspan output points).
+    pub fn eval(&self, x0_over_a: f64) -> f64 {
+        match self {
+            Self::Plate(table) => table.eval(x0_over_a),
+            Self::Beam {
+                scale,
+                power,
+                epsilon,
+            } => scale * beam_strip_sum(*power, PI * x0_over_a, PI / 2.0, *epsilon),
+        }
+    }
+}
+
+/// The static lines and extremes of one output point.
+#[derive(Debug, Clone)]
+pub struct PointStaticLines {
+    /// `y/b`.
+    pub y: f64,
+    /// `δ_D(x₀)`.
+    pub deflection: StaticLine,
+    /// `δ_M(x₀)`, per unit width.
+    pub moment: StaticLine,
+    /// Signed extreme of `δ_D`.
+    pub deflection_extreme: Extreme,
+    /// Signed extreme of `δ_M`.
+    pub moment_extreme: Extreme,
+}
+
+/// The static lines of every output point. Plate tables are accurate to the
+/// series tolerance of each line's extreme.
+pub fn static_lines(scenario: &Scenario) -> Result<Vec<PointStaticLines>, Error> {
+    let plate = &scenario.plate;
+    let tolerance = scenario.solver.series_tolerance;
+    match scenario.model {
+        BridgeModel::Plate => {
+            let patch = Patch {
+                lane: scenario.load.lane,
+                half_side: scenario.load.patch,
+            };
+            let points: Vec<Point> = scenario
+                .output
+                .points
+                .iter()
+                .map(|&y| Point { x: 0.5, y })
+                .collect();
+            let params = SeriesParams {
+                tolerance,
+                max_terms: MAX_SERIES_TERMS,
+            };
+            let lines = influence_lines(plate, &patch, &points, &params)?;
+            Ok(lines
+                .iter()
+                .map(|l| {
+                    let (dx, mx) = (static_extreme(&l.deflection), static_extreme(&l.moment_x));
+                    PointStaticLines {
+                        y: l.point.y,
+                        deflection: StaticLine::Plate(InfluenceTable::new(
+                            &l.deflection,
+                            tolerance * dx.value.abs(),
+                        )),
+                        moment: StaticLine::Plate(InfluenceTable::new(
+                            &l.moment_x,
+                            tolerance * mx.value.abs(),
+                        )),
+                        deflection_extreme: dx,
+                        moment_extreme: mx,
+                    }
+                })
+                .collect())
+        }
+        BridgeModel::Beam => {
+            // W Dx/(P a²) = (2a/(π⁴ b)) S₄ and M/(P b) = (2a/(π² b)) S₂.
+            let a_over_b = plate.span() / plate.width();
+            let epsilon = PI * scenario.load.patch;
+            let deflection = StaticLine::Beam {
+                scale: 2.0 * a_over_b / PI.powi(4),
+                power: 4,
+                epsilon,
+            };
+            let moment = StaticLine::Beam {
+                scale: 2.0 * a_over_b / (PI * PI),
+                power: 2,
+                epsilon,
+            };
+            let (dx, mx) = (
+                extreme_of(|x| deflection.eval(x)),
+                extreme_of(|x| moment.eval(x)),
+            );
+            Ok(scenario
+                .output
+                .points
+                .iter()
+                .map(|&y| PointStaticLines {
+                    y,
+                    deflection: deflection.clone(),
+                    moment: moment.clone(),
+                    deflection_extreme: dx,
+                    moment_extreme: mx,
+                })
+                .collect())
+        }
+    }
+}

@@ -1,0 +1,117 @@
+//! `bridgedyn run`: one crossing, to MCAP time histories and a JSON summary.
+
+use crate::Error;
+use crate::cli::RunArgs;
+use crate::config::{self, Integration, Scenario};
+use crate::crossing::Crossing;
+use crate::output::mcap::{McapContext, write_mcap};
+use crate::output::write_atomically;
+use crate::summary::Summary;
+use std::collections::BTreeMap;
+use std::io::Write;
+
+/// Runs `bridgedyn run`.
+pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
+    let scenario = config::load(&args.config.config, &args.config.overrides)?;
+    let vehicle = scenario.load.vehicle.ok_or_else(|| {
+        Error::Usage(
+            "[load] has no vehicle: give speed_parameter, frequency_ratio and mass_ratio \
+             (and initial_oscillation), or mass, stiffness and speed (and initial_displacement)"
+                .into(),
+        )
+    })?;
+    let crossing = Crossing::new(&scenario)?;
+    let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
+    let record = args.output.is_some();
+    let result = crossing.run(&sprung, scenario.solver.integration, record)?;
+    let summary = Summary::new(&crossing, &result);
+    if let Some(x) = summary.x_at_contact_lost {
+        eprintln!(
+            "warning: the interaction force R becomes negative at x/a = {x:.4}: the wheel would \
+             leave the deck there, which the linear model ignores (contact_lost = true)"
+        );
+    }
+    if let Some(path) = &args.output {
+        let context = McapContext {
+            resolved_config: &scenario.resolved,
+            points: &scenario.output.points,
+            metadata: run_metadata(&scenario, &crossing),
+        };
+        write_atomically(path, |w| write_mcap(w, &result, &context))?;
+    }
+    let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    if let Some(path) = &args.summary {
+        write_atomically(path, |w| writeln!(w, "{text}"))?;
+    }
+    let write_error = |source| Error::Output {
+        what: "standard output".into(),
+        source,
+    };
+    if args.json {
+        writeln!(out, "{text}").map_err(write_error)?;
+    } else {
+        write_report(
+            &scenario,
+            &args.config.config.display().to_string(),
+            &summary,
+            out,
+        )
+        .map_err(write_error)?;
+    }
+    Ok(())
+}
+
+fn run_metadata(scenario: &Scenario, crossing: &Crossing) -> BTreeMap<String, String> {
+    let mut m = BTreeMap::new();
+    m.insert("model".into(), crossing.model_name().into());
+    m.insert("modes".into(), crossing.basis.terms.len().to_string());
+    m.insert(
+        "integrator".into(),
+        match scenario.solver.integration {
+            Integration::PaperFixed { step } => format!("RKN4, step {step} of the shortest period"),
+            Integration::Adaptive { tolerance } => format!("RKN6(4)6FM, tolerance {tolerance:e}"),
+        },
+    );
+    if let Some(title) = &scenario.title {
+        m.insert("title".into(), title.clone());
+    }
+    m
+}
+
+fn write_report(
+    scenario: &Scenario,
+    origin: &str,
+    s: &Summary,
+    out: &mut impl Write,
+) -> std::io::Result<()> {
+    let title = scenario.title.as_deref().unwrap_or(origin);
+    writeln!(out, "# {title}")?;
+    writeln!(
+        out,
+        "# {} model, {} modes, {} steps; lane c/b = {}, patch e/a = {}",
+        s.model, s.modes, s.steps, scenario.load.lane, scenario.load.patch
+    )?;
+    let f = &s.interaction_force;
+    writeln!(
+        out,
+        "interaction force R/(Mg): max {:.4} at x/a = {:.4}, min {:.4} at x/a = {:.4}",
+        f.max, f.x_at_max, f.min, f.x_at_min
+    )?;
+    match s.x_at_contact_lost {
+        Some(x) => writeln!(out, "contact lost (R < 0) first at x/a = {x:.4}")?,
+        None => writeln!(out, "contact kept throughout (R > 0)")?,
+    }
+    writeln!(
+        out,
+        "{:>7} {:>9} {:>8} {:>9} {:>8}",
+        "y/b", "AFD max", "x/a", "AFM max", "x/a"
+    )?;
+    for p in &s.points {
+        writeln!(
+            out,
+            "{:>7.3} {:>9.4} {:>8.4} {:>9.4} {:>8.4}",
+            p.y, p.afd_max, p.x_at_afd_max, p.afm_max, p.x_at_afm_max
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,232 @@
+//! `bridgedyn run` end to end: MCAP read back by an independent reader,
+//! byte-identical outputs, the two vehicle forms, and errors.
+
+mod common;
+
+use common::{bridgedyn, scratch_dir};
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The Fig. 11 case: beam-and-slab, eccentric lane, α = 0.174, δ1 = 0.6, δ2 = 1.
+const FIG11: [&str; 8] = [
+    "--set",
+    "load.lane=0.45",
+    "--set",
+    "load.speed_parameter=0.174",
+    "--set",
+    "load.frequency_ratio=0.6",
+    "--set",
+    "load.mass_ratio=1.0",
+];
+
+fn scratch(name: &str) -> PathBuf {
+    scratch_dir("cli_run").join(name)
+}
+
+fn run_case(extra: &[&str], mcap: &PathBuf, summary: &PathBuf) {
+    let out = bridgedyn()
+        .args(["run", "configs/beam-and-slab.toml"])
+        .args(FIG11)
+        .args(extra)
+        .args([
+            "-o",
+            mcap.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Python with the `mcap` package, installed on first use if missing (CI
+/// installs it in `.ci/run`).
+fn python_with_mcap() -> Command {
+    let has = |py: &str| {
+        Command::new(py)
+            .args(["-c", "import mcap"])
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if !has("python3") {
+        let installed = Command::new("python3")
+            .args(["-m", "pip", "install", "--quiet", "mcap"])
+            .status();
+        assert!(
+            installed.is_ok_and(|s| s.success()) && has("python3"),
+            "the MCAP read-back needs `pip install mcap`"
+        );
+    }
+    Command::new("python3")
+}
+
+#[test]
+fn mcap_is_read_back_by_an_independent_reader() {
+    let (mcap, summary) = (scratch("fig11.mcap"), scratch("fig11.json"));
+    run_case(&[], &mcap, &summary);
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
+    let out = python_with_mcap()
+        .arg(script)
+        .arg(&mcap)
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn identical_input_gives_identical_bytes() {
+    let (a, sa) = (scratch("same-a.mcap"), scratch("same-a.json"));
+    let (b, sb) = (scratch("same-b.mcap"), scratch("same-b.json"));
+    run_case(&[], &a, &sa);
+    run_case(&[], &b, &sb);
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert_eq!(std::fs::read(&sa).unwrap(), std::fs::read(&sb).unwrap());
+}
+
+fn summary_json(args: &[&str]) -> Value {
+    let out = bridgedyn()
+        .args(["run", "configs/beam-and-slab.toml"])
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The physical form of the same vehicle gives the same crossing: M = δ2 ρab,
+/// k = M (δ1 p11)², v = a α p11 / π, with p11 from `bridgedyn modes`.
+#[test]
+fn physical_and_nondimensional_vehicles_agree() {
+    let out = bridgedyn()
+        .args(["modes", "configs/beam-and-slab.toml", "--json"])
+        .output()
+        .unwrap();
+    let modes: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p11 = modes["modes"][0]["omega"].as_f64().unwrap();
+    let (a, b, rho) = (20.0, 10.0, 90.0);
+    let mass = 1.0 * rho * a * b;
+    let stiffness = mass * (0.6 * p11).powi(2);
+    let speed = a * 0.174 * p11 / std::f64::consts::PI;
+    let nondimensional = summary_json(&FIG11);
+    let physical = summary_json(&[
+        "--set",
+        "load.lane=0.45",
+        "--set",
+        &format!("load.mass={mass}"),
+        "--set",
+        &format!("load.stiffness={stiffness}"),
+        "--set",
+        &format!("load.speed={speed}"),
+    ]);
+    let (n, p) = (&nondimensional["points"], &physical["points"]);
+    for k in 0..3 {
+        for key in ["afd_max", "afm_max", "x_at_afd_max"] {
+            let (x, y) = (n[k][key].as_f64().unwrap(), p[k][key].as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-9 * x.abs(), "{key}: {x} vs {y}");
+        }
+    }
+    let (x, y) = (
+        nondimensional["interaction_force"]["max"].as_f64().unwrap(),
+        physical["interaction_force"]["max"].as_f64().unwrap(),
+    );
+    assert!((x - y).abs() <= 1e-9 * x);
+}
+
+#[test]
+fn vehicle_errors_are_named() {
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["--set", "load.speed_parameter=0.1", "--set", "load.mass=5"],
+            "not both",
+        ),
+        (
+            &[
+                "--set",
+                "load.speed_parameter=0.1",
+                "--set",
+                "load.frequency_ratio=0.5",
+            ],
+            "load.mass_ratio is missing",
+        ),
+        (
+            &[
+                "--set",
+                "load.speed_parameter=-1",
+                "--set",
+                "load.frequency_ratio=0.5",
+                "--set",
+                "load.mass_ratio=1",
+            ],
+            "load.speed_parameter = -1",
+        ),
+        (
+            &[
+                "--set",
+                "load.speed_parameter=0.1",
+                "--set",
+                "load.frequency_ratio=0",
+                "--set",
+                "load.mass_ratio=1",
+                "--set",
+                "load.initial_oscillation=0.2",
+            ],
+            "constant force",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = bridgedyn()
+            .args(["run", "configs/beam-and-slab.toml"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains(needle) && !err.contains("panicked"), "{err}");
+    }
+    let out = bridgedyn()
+        .args(["run", "configs/beam-and-slab.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("no vehicle")
+    );
+}
+
+#[test]
+fn contact_loss_is_warned_once_and_reported() {
+    let out = bridgedyn()
+        .args(["run", "configs/beam-and-slab.toml"])
+        .args(FIG11)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["contact_lost"], true);
+    let x = summary["x_at_contact_lost"].as_f64().unwrap();
+    assert!(
+        err.contains(&format!("{x:.4}"))
+            && summary["interaction_force"]["min"].as_f64().unwrap() < 0.0
+    );
+}
