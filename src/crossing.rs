@@ -75,19 +75,23 @@ impl SecondOrderSystem for CoupledSystem {
     }
 
     fn accel(&self, t: f64, q: &[f64], out: &mut [f64]) {
+        const CACHED: usize = 16;
         let n = self.p2.len();
         let z = q[n];
+        // Each harmonic's sin(k v t) once per call (recomputed past 16 harmonics).
+        let mut sines = [0.0; CACHED];
         let mut w = 0.0;
-        for &(kv, lo, hi) in &self.groups {
+        for (g, &(kv, lo, hi)) in self.groups.iter().enumerate() {
             let s = (kv * t).sin();
-            for j in lo..hi {
-                w += q[j] * self.lane_shape[j] * s;
+            if g < CACHED {
+                sines[g] = s;
             }
+            w += s * (lo..hi).map(|j| q[j] * self.lane_shape[j]).sum::<f64>();
         }
         let relative = z - w;
         let force_per_mass = self.g + self.omega2 * relative;
-        for &(kv, lo, hi) in &self.groups {
-            let s = (kv * t).sin() * force_per_mass;
+        for (g, &(kv, lo, hi)) in self.groups.iter().enumerate() {
+            let s = if g < CACHED { sines[g] } else { (kv * t).sin() } * force_per_mass;
             for j in lo..hi {
                 out[j] = -self.p2[j] * q[j] + self.gain[j] * s;
             }
@@ -267,9 +271,14 @@ impl Crossing {
         let mut q0 = vec![0.0; dim];
         q0[n] = vehicle.initial_displacement;
         let v0 = vec![0.0; dim];
-        // (t, q, v, a) of every step end, flat.
-        let mut times = vec![0.0];
-        let mut states: Vec<f64> = Vec::new();
+        // (t, q, v, a) of every step end, flat, with room for the expected steps.
+        let expected = match integration {
+            Integration::PaperFixed { step } => (t_end / (step * shortest_period)).ceil() as usize + 2,
+            Integration::Adaptive { .. } => 64,
+        };
+        let mut times = Vec::with_capacity(expected);
+        times.push(0.0);
+        let mut states: Vec<f64> = Vec::with_capacity(expected * 3 * dim);
         let mut first = vec![0.0; dim];
         system.accel(0.0, &q0, &mut first);
         states.extend_from_slice(&q0);
@@ -321,82 +330,67 @@ impl Crossing {
             }
         }
         .map_err(Error::Integration)?;
-        let stride = 3 * dim;
-        let samples_count = times.len();
-        let state = |s: usize| {
-            let base = s * stride;
-            (
-                &states[base..base + dim],
-                &states[base + dim..base + 2 * dim],
-                &states[base + 2 * dim..base + 3 * dim],
-            )
+        let history = History { times: &times, states: &states, dim };
+        let per_point = |shape: &dyn Fn(&crate::bridge::ModalTerm, usize) -> f64| -> Vec<Vec<f64>> {
+            (0..self.statics.len())
+                .map(|i| {
+                    order
+                        .iter()
+                        .enumerate()
+                        .map(|(slot, &term)| shape(&self.basis.terms[term], i) / system.p2[slot])
+                        .collect()
+                })
+                .collect()
         };
         let eval = Evaluator {
             crossing: self,
             system: &system,
             vehicle,
             order: &order,
+            deflection_inertia: per_point(&|t, i| t.deflection_shape[i]),
+            moment_inertia: per_point(&|t, i| t.moment_shape[i]),
         };
+        let points_count = self.statics.len();
+        // Best sample of each quantity: [R, -R, AFD_0, AFM_0, AFD_1, ...].
         let quantities: Vec<Quantity> = [Quantity::Force, Quantity::NegativeForce]
             .into_iter()
-            .chain((0..self.statics.len()).flat_map(|i| [Quantity::Afd(i), Quantity::Afm(i)]))
+            .chain((0..points_count).flat_map(|i| [Quantity::Afd(i), Quantity::Afm(i)]))
             .collect();
         let mut best: Vec<(f64, usize)> = vec![(f64::NEG_INFINITY, 0); quantities.len()];
         let mut first_negative = None;
-        for s in 0..samples_count {
-            let (q, _, a) = state(s);
-            for (k, quantity) in quantities.iter().enumerate() {
-                let value = eval.quantity(*quantity, times[s], q, a);
+        for (s, &t) in times.iter().enumerate() {
+            let (_, _, a) = history.state(s);
+            let force = eval.force(a);
+            let mut offer = |k: usize, value: f64| {
                 if value > best[k].0 {
                     best[k] = (value, s);
                 }
+            };
+            offer(0, force);
+            offer(1, -force);
+            for i in 0..points_count {
+                let (w, m) = eval.responses(i, t, a);
+                offer(2 + 2 * i, eval.afd(i, w));
+                offer(3 + 2 * i, eval.afm(i, m));
             }
-            if first_negative.is_none() && eval.force(a) < 0.0 {
+            if first_negative.is_none() && force < 0.0 {
                 first_negative = Some(s);
             }
         }
-        // Continuous peaks: golden-section search over the two steps around
-        // the best sample, on the dense output.
-        let at = |t: f64, qbuf: &mut [f64], vbuf: &mut [f64], abuf: &mut [f64]| {
-            let s = match times.binary_search_by(|x| x.total_cmp(&t)) {
-                Ok(s) => s.min(samples_count - 2),
-                Err(s) => s.saturating_sub(1).min(samples_count - 2),
-            };
-            let (q0, v0, a0) = state(s);
-            let (q1, v1, a1) = state(s + 1);
-            let step = Step {
-                t0: times[s],
-                t1: times[s + 1],
-                q0,
-                v0,
-                a0,
-                q1,
-                v1,
-                a1,
-            };
-            step.interpolate(t, qbuf, vbuf);
-            system.accel(t, qbuf, abuf);
-        };
-        let mut qbuf = vec![0.0; dim];
-        let mut vbuf = vec![0.0; dim];
-        let mut abuf = vec![0.0; dim];
+        // Continuous peaks: Brent's method on the dense output over the two
+        // steps around the best sample.
+        let mut scratch = Scratch::new(dim);
         let mut peaks = Vec::with_capacity(quantities.len());
         for (k, quantity) in quantities.iter().enumerate() {
             let (value, s) = best[k];
-            let (lo, hi) = (
-                times[s.saturating_sub(1)],
-                times[(s + 1).min(samples_count - 1)],
-            );
+            let last = times.len() - 1;
+            let (lo, hi) = (times[s.saturating_sub(1)], times[(s + 1).min(last)]);
             let mut f = |t: f64| {
-                at(t, &mut qbuf, &mut vbuf, &mut abuf);
-                eval.quantity(*quantity, t, &qbuf, &abuf)
+                history.at(&system, t, &mut scratch);
+                eval.quantity(*quantity, t, &scratch.a)
             };
-            let (t_peak, v_peak) = golden_max(&mut f, lo, hi, 1e-10 * t_end);
-            let (t_best, v_best) = if v_peak >= value {
-                (t_peak, v_peak)
-            } else {
-                (times[s], value)
-            };
+            let (t_peak, v_peak) = brent_max(&mut f, lo, times[s], hi, value);
+            let (t_best, v_best) = if v_peak >= value { (t_peak, v_peak) } else { (times[s], value) };
             peaks.push(Peak {
                 value: v_best,
                 x: vehicle.speed * t_best / self.span,
@@ -408,10 +402,10 @@ impl Crossing {
                 return 0.0;
             }
             let (mut lo, mut hi) = (times[s - 1], times[s]);
-            for _ in 0..60 {
+            while hi - lo > 1e-12 * t_end {
                 let mid = 0.5 * (lo + hi);
-                at(mid, &mut qbuf, &mut vbuf, &mut abuf);
-                if eval.force(&abuf) < 0.0 {
+                history.at(&system, mid, &mut scratch);
+                if eval.force(&scratch.a) < 0.0 {
                     hi = mid
                 } else {
                     lo = mid
@@ -421,24 +415,32 @@ impl Crossing {
         });
         let mut samples = Vec::new();
         if record {
-            let mut instants: Vec<(f64, Option<usize>)> = times
-                .iter()
-                .enumerate()
-                .map(|(s, &t)| (t, Some(s)))
-                .collect();
+            let mut instants: Vec<(f64, Option<usize>)> = times.iter().enumerate().map(|(s, &t)| (t, Some(s))).collect();
             instants.extend(peaks.iter().map(|p| (p.t, None)));
-            instants.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.is_some().cmp(&b.1.is_some())));
-            instants
-                .dedup_by(|later, earlier| (later.0 * 1e9).round() == (earlier.0 * 1e9).round());
-            for (t, sample) in instants {
+            // Peaks sort after step samples at equal times, and a sample whose
+            // nanosecond coincides with an earlier one is dropped, so log
+            // times stay strictly increasing.
+            instants.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.is_none().cmp(&b.1.is_none())));
+            let mut kept: Vec<(f64, Option<usize>)> = Vec::with_capacity(instants.len());
+            for instant in instants {
+                match kept.last_mut() {
+                    Some(previous) if (previous.0 * 1e9).round() == (instant.0 * 1e9).round() => {
+                        if instant.1.is_none() {
+                            *previous = instant;
+                        }
+                    }
+                    _ => kept.push(instant),
+                }
+            }
+            for (t, sample) in kept {
                 match sample {
                     Some(s) => {
-                        let (q, _, a) = state(s);
+                        let (q, _, a) = history.state(s);
                         samples.push(eval.sample(t, q, a));
                     }
                     None => {
-                        at(t, &mut qbuf, &mut vbuf, &mut abuf);
-                        samples.push(eval.sample(t, &qbuf, &abuf));
+                        history.at(&system, t, &mut scratch);
+                        samples.push(eval.sample(t, &scratch.q, &scratch.a));
                     }
                 }
             }
@@ -489,6 +491,10 @@ struct Evaluator<'a> {
     vehicle: &'a SprungMass,
     /// State index of each basis term (terms are grouped by harmonic).
     order: &'a [usize],
+    /// Per output point, in state order: `Y_j sin(k_j a/2) / p_j²`.
+    deflection_inertia: Vec<Vec<f64>>,
+    /// Per output point, in state order: the moment shape over `p_j²`.
+    moment_inertia: Vec<Vec<f64>>,
 }
 
 impl Evaluator<'_> {
@@ -498,25 +504,34 @@ impl Evaluator<'_> {
     }
 
     /// `Σ_j (Φ_j''/p_j²) shape_j` over the state's ordering.
-    fn inertia(&self, a: &[f64], shape: impl Fn(usize) -> f64) -> f64 {
-        self.order
-            .iter()
-            .enumerate()
-            .map(|(slot, &term)| a[slot] / self.system.p2[slot] * shape(term))
-            .sum()
+    fn inertia(a: &[f64], coefficients: &[f64]) -> f64 {
+        coefficients.iter().zip(a).map(|(c, a)| c * a).sum()
+    }
+
+    /// `(x₀/a, R)` at time `t`.
+    fn load(&self, t: f64, a: &[f64]) -> (f64, f64) {
+        let x0 = (self.vehicle.speed * t / self.crossing.span).clamp(0.0, 1.0);
+        (x0, self.force(a) * self.vehicle.mass * self.vehicle.g)
+    }
+
+    /// `W` at output point `i`: the quasi-static part plus the modal inertia.
+    fn deflection(&self, i: usize, t: f64, a: &[f64]) -> f64 {
+        let c = self.crossing;
+        let (x0, r) = self.load(t, a);
+        r * c.span * c.span / c.dx * c.statics[i].deflection.eval(x0)
+            - Self::inertia(a, &self.deflection_inertia[i])
+    }
+
+    /// `M_x` at output point `i`.
+    fn moment(&self, i: usize, t: f64, a: &[f64]) -> f64 {
+        let c = self.crossing;
+        let (x0, r) = self.load(t, a);
+        r * c.statics[i].moment.eval(x0) - Self::inertia(a, &self.moment_inertia[i])
     }
 
     /// `(W, M_x)` at output point `i`.
     fn responses(&self, i: usize, t: f64, a: &[f64]) -> (f64, f64) {
-        let c = self.crossing;
-        let x0 = (self.vehicle.speed * t / c.span).clamp(0.0, 1.0);
-        let r = self.force(a) * self.vehicle.mass * self.vehicle.g;
-        let lines = &c.statics[i];
-        let terms = &c.basis.terms;
-        let w = r * c.span * c.span / c.dx * lines.deflection.eval(x0)
-            - self.inertia(a, |j| terms[j].deflection_shape[i]);
-        let m = r * lines.moment.eval(x0) - self.inertia(a, |j| terms[j].moment_shape[i]);
-        (w, m)
+        (self.deflection(i, t, a), self.moment(i, t, a))
     }
 
     fn afd(&self, i: usize, w: f64) -> f64 {
@@ -529,12 +544,12 @@ impl Evaluator<'_> {
         m / (self.vehicle.mass * self.vehicle.g * self.crossing.statics[i].moment_extreme.value)
     }
 
-    fn quantity(&self, quantity: Quantity, t: f64, _q: &[f64], a: &[f64]) -> f64 {
+    fn quantity(&self, quantity: Quantity, t: f64, a: &[f64]) -> f64 {
         match quantity {
             Quantity::Force => self.force(a),
             Quantity::NegativeForce => -self.force(a),
-            Quantity::Afd(i) => self.afd(i, self.responses(i, t, a).0),
-            Quantity::Afm(i) => self.afm(i, self.responses(i, t, a).1),
+            Quantity::Afd(i) => self.afd(i, self.deflection(i, t, a)),
+            Quantity::Afm(i) => self.afm(i, self.moment(i, t, a)),
         }
     }
 
@@ -569,27 +584,130 @@ impl Evaluator<'_> {
     }
 }
 
-/// Golden-section search for the maximum of `f` on `[lo, hi]` to `tol`.
-fn golden_max(f: &mut impl FnMut(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut lo, mut hi) = (lo, hi);
-    let mut c = hi - ratio * (hi - lo);
-    let mut d = lo + ratio * (hi - lo);
-    let (mut fc, mut fd) = (f(c), f(d));
-    while hi - lo > tol {
-        if fc > fd {
-            hi = d;
-            d = c;
-            fd = fc;
-            c = hi - ratio * (hi - lo);
-            fc = f(c);
-        } else {
-            lo = c;
-            c = d;
-            fc = fd;
-            d = lo + ratio * (hi - lo);
-            fd = f(d);
+/// The stored end states of every step, `(q, q', q'')` flat.
+struct History<'a> {
+    times: &'a [f64],
+    states: &'a [f64],
+    dim: usize,
+}
+
+/// Buffers for an interpolated state.
+struct Scratch {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(dim: usize) -> Self {
+        Self {
+            q: vec![0.0; dim],
+            v: vec![0.0; dim],
+            a: vec![0.0; dim],
         }
     }
-    if fc > fd { (c, fc) } else { (d, fd) }
+}
+
+impl History<'_> {
+    fn state(&self, s: usize) -> (&[f64], &[f64], &[f64]) {
+        let base = s * 3 * self.dim;
+        let d = self.dim;
+        (
+            &self.states[base..base + d],
+            &self.states[base + d..base + 2 * d],
+            &self.states[base + 2 * d..base + 3 * d],
+        )
+    }
+
+    /// The dense-output state at `t`, with its exact acceleration.
+    fn at(&self, system: &CoupledSystem, t: f64, out: &mut Scratch) {
+        let last = self.times.len() - 2;
+        let s = self.times.partition_point(|&x| x <= t).saturating_sub(1).min(last);
+        let (q0, v0, a0) = self.state(s);
+        let (q1, v1, a1) = self.state(s + 1);
+        let step = Step {
+            t0: self.times[s],
+            t1: self.times[s + 1],
+            q0,
+            v0,
+            a0,
+            q1,
+            v1,
+            a1,
+        };
+        step.interpolate(t, &mut out.q, &mut out.v);
+        system.accel(t, &out.q, &mut out.a);
+    }
+}
+
+/// The maximum of `f` on `[lo, hi]`, bracketed by `mid` with `f(mid) =
+/// f_mid`: Brent's method (parabolic interpolation with golden-section
+/// safeguards; Brent 1973, ch. 5) on `-f`, to a relative `1e-9` of the
+/// bracket.
+fn brent_max(f: &mut impl FnMut(f64) -> f64, lo: f64, mid: f64, hi: f64, f_mid: f64) -> (f64, f64) {
+    const GOLDEN: f64 = 0.381_966_011_250_105;
+    let (mut a, mut b) = (lo, hi);
+    if !(b > a) {
+        return (mid, f_mid);
+    }
+    let tol = 1e-9 * (b - a);
+    let (mut x, mut w, mut v) = (mid, mid, mid);
+    let (mut fx, mut fw, mut fv) = (-f_mid, -f_mid, -f_mid);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if (x - m).abs() <= 2.0 * tol - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < 2.0 * tol || b - u < 2.0 * tol {
+                    d = if x < m { tol } else { -tol };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = GOLDEN * e;
+        }
+        let u = if d.abs() >= tol { x + d } else { x + tol.copysign(d) };
+        let fu = -f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, -fx)
 }

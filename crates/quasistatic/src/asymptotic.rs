@@ -83,3 +83,54 @@ pub fn beam_strip_sum(p: u32, theta0: f64, theta: f64, epsilon: f64) -> f64 {
         - s(epsilon - theta0 - theta))
         / (4.0 * epsilon)
 }
+
+/// `Σ_{m>=1} sin(mφ)/m = (π - φ)/2` on `(0, 2π)`, and 0 at `φ = 0`.
+pub fn sine_sum_1(phi: f64) -> f64 {
+    let t = reduce(phi);
+    if t == 0.0 { 0.0 } else { 0.5 * (PI - t) }
+}
+
+/// `d/dθ₀` of [`beam_strip_sum`].
+pub fn beam_strip_slope(p: u32, theta0: f64, theta: f64, epsilon: f64) -> f64 {
+    if epsilon < POINT_LOAD_EPSILON {
+        // d/dφ C₂ = -S₁ and d/dφ C₄ = -S₃.
+        let s = if p == 2 { sine_sum_1 } else { sine_sum_3 };
+        return 0.5 * (-s(theta0 - theta) + s(theta0 + theta));
+    }
+    // d/dφ S₃ = C₂ and d/dφ S₅ = C₄.
+    let c = if p == 2 { cosine_sum_2 } else { cosine_sum_4 };
+    (c(epsilon + theta0 - theta) - c(epsilon - theta0 + theta) - c(epsilon + theta0 + theta)
+        + c(epsilon - theta0 - theta))
+        / (4.0 * epsilon)
+}
+
+/// The load positions `θ₀ ∈ (0, π)` where an argument of [`beam_strip_sum`]
+/// crosses a multiple of `2π`: between them the sum is a polynomial in `θ₀`
+/// (of degree `p + 1`, or `p` for a point load).
+pub fn beam_strip_breakpoints(theta: f64, epsilon: f64) -> Vec<f64> {
+    let e = if epsilon < POINT_LOAD_EPSILON { 0.0 } else { epsilon };
+    let mut out = Vec::new();
+    for n in -2..=2 {
+        let turn = 2.0 * PI * f64::from(n);
+        for candidate in [turn - e + theta, e + theta - turn, turn - e - theta, e - theta - turn] {
+            if candidate > 0.0 && candidate < PI {
+                out.push(candidate);
+            }
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() < 1e-14);
+    out
+}
+
+/// A bound on `|d⁴/dθ₀⁴|` of [`beam_strip_sum`] between its breakpoints.
+pub fn beam_strip_fourth_derivative_bound(p: u32, epsilon: f64) -> f64 {
+    match (p, epsilon < POINT_LOAD_EPSILON) {
+        // Piecewise cubic (S₃) or quadratic (C₂): exact under cubic Hermite.
+        (2, _) => 0.0,
+        // d⁴/dφ⁴ C₄ = -1/2 for each of two terms, halved.
+        (_, true) => 0.5,
+        // d⁴/dφ⁴ S₅ = S₁, |S₁| <= π/2, four terms over 4ε.
+        (_, false) => PI / (2.0 * epsilon),
+    }
+}

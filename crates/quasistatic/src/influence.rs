@@ -134,19 +134,40 @@ impl InfluenceLine {
         )
     }
 
-    /// The closed-form part at `x₀/a`.
-    pub(crate) fn closed_form(&self, x0_over_a: f64) -> f64 {
-        self.asymptote * beam_strip_sum(self.power, PI * x0_over_a, self.theta, self.epsilon)
-    }
 
-    /// `Σ |R_m| (mπ)⁴`, which bounds the fourth derivative of the remainder in
-    /// `x₀/a`.
+    /// A bound on the fourth derivative of the line in `x₀/a` between the
+    /// closed form's breakpoints: `Σ |R_m| (mπ)⁴` for the remainder plus
+    /// `|A| π⁴` times the closed form's bound.
     pub(crate) fn fourth_derivative_bound(&self) -> f64 {
-        self.remainder
+        let remainder: f64 = self
+            .remainder
             .iter()
             .zip(1..)
             .map(|(r, m)| r.abs() * (f64::from(m) * PI).powi(4))
-            .sum()
+            .sum();
+        remainder
+            + self.asymptote.abs()
+                * PI.powi(4)
+                * crate::asymptotic::beam_strip_fourth_derivative_bound(self.power, self.epsilon)
+    }
+
+    /// The line and its slope in `x₀/a`.
+    pub(crate) fn value_and_slope(&self, x0_over_a: f64) -> (f64, f64) {
+        let (r, dr) = self.remainder_and_slope(x0_over_a);
+        let theta0 = PI * x0_over_a;
+        let closed = self.asymptote * beam_strip_sum(self.power, theta0, self.theta, self.epsilon);
+        let slope = self.asymptote
+            * PI
+            * crate::asymptotic::beam_strip_slope(self.power, theta0, self.theta, self.epsilon);
+        (r + closed, dr + slope)
+    }
+
+    /// The load positions `x₀/a` where the closed form changes polynomial.
+    pub(crate) fn breakpoints(&self) -> Vec<f64> {
+        crate::asymptotic::beam_strip_breakpoints(self.theta, self.epsilon)
+            .into_iter()
+            .map(|t| t / PI)
+            .collect()
     }
 
     /// Terms used and the error reached.

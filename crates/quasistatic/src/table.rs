@@ -1,11 +1,13 @@
 //! Influence lines tabulated for the time loop, and their static extremes.
 //!
 //! A line is `δ(x₀) = Σ R_m sin(mπx₀/a) + A S_p(x₀)` ([`crate::influence`]).
-//! The closed form `S_p` is a few polynomials and is evaluated exactly; the
-//! smooth remainder is tabulated with its slope on a uniform grid of step `h`
-//! (in `x₀/a`) and read back by cubic Hermite interpolation, whose error is at
-//! most `h⁴/384 · max|R''''|` with `max|R''''| <= Σ |R_m| (mπ)⁴`. The grid is
-//! chosen so that this bound meets the series tolerance.
+//! Between its breakpoints (where an argument of the closed form `S_p` wraps
+//! past a multiple of `2π`, e.g. `x₀ = x ± e`) the line is smooth, so each
+//! piece is tabulated with the line's value and slope on a uniform grid of
+//! step `h` and read back by cubic Hermite interpolation. The error is at most
+//! `h⁴/384 · max|δ|`, with `max|δ|` bounded by `Σ |R_m| (mπ)⁴` plus the
+//! closed form's own bound (zero for moments, whose closed form is piecewise
+//! cubic); the grid is chosen so that this bound meets the tolerance.
 
 use crate::influence::InfluenceLine;
 
@@ -15,53 +17,75 @@ pub const MAX_INTERVALS: usize = 1 << 16;
 /// A tabulated influence line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InfluenceTable {
-    line: InfluenceLine,
-    /// `(R, dR/d(x₀/a))` at `x₀/a = i h`.
+    /// Start of each piece in `x₀/a`, ascending, with `1` appended.
+    piece_starts: Vec<f64>,
+    /// Per piece: its step and the index of its first node.
+    pieces: Vec<(f64, usize)>,
+    /// `(δ, dδ/d(x₀/a))` at every node, piece after piece.
     nodes: Vec<(f64, f64)>,
-    step: f64,
     interpolation_error: f64,
 }
 
 impl InfluenceTable {
     /// Tabulates `line` so that the interpolation error bound is at most
     /// `tolerance` (absolute, in the coefficient's units), within
-    /// [`MAX_INTERVALS`].
+    /// [`MAX_INTERVALS`] intervals in all.
     pub fn new(line: &InfluenceLine, tolerance: f64) -> Self {
         let bound = line.fourth_derivative_bound();
-        let wanted = if bound > 0.0 && tolerance > 0.0 {
-            (bound / (384.0 * tolerance)).powf(0.25).ceil()
+        let step = if bound > 0.0 && tolerance > 0.0 {
+            (384.0 * tolerance / bound).powf(0.25)
         } else {
             1.0
-        };
-        let intervals = (wanted as usize).clamp(16, MAX_INTERVALS);
-        let step = 1.0 / intervals as f64;
-        let nodes = (0..=intervals)
-            .map(|i| line.remainder_and_slope(i as f64 * step))
-            .collect();
+        }
+        .clamp(1.0 / MAX_INTERVALS as f64, 1.0 / 16.0);
+        let mut edges = vec![0.0];
+        edges.extend(line.breakpoints());
+        edges.push(1.0);
+        let mut piece_starts = Vec::with_capacity(edges.len());
+        let mut pieces = Vec::with_capacity(edges.len());
+        let mut nodes = Vec::new();
+        let mut worst_step = 0.0_f64;
+        for piece in edges.windows(2) {
+            let (lo, hi) = (piece[0], piece[1]);
+            let intervals = (((hi - lo) / step).ceil() as usize).max(1);
+            let h = (hi - lo) / intervals as f64;
+            worst_step = worst_step.max(h);
+            piece_starts.push(lo);
+            pieces.push((h, nodes.len()));
+            nodes.extend((0..=intervals).map(|i| {
+                let x = if i == intervals { hi } else { lo + h * i as f64 };
+                line.value_and_slope(x)
+            }));
+        }
+        piece_starts.push(1.0);
         Self {
-            line: line.clone(),
+            piece_starts,
+            pieces,
             nodes,
-            step,
-            interpolation_error: bound * step.powi(4) / 384.0,
+            interpolation_error: bound * worst_step.powi(4) / 384.0,
         }
     }
 
     /// The coefficient with the load at `x₀/a` (clamped to `[0, 1]`).
     pub fn eval(&self, x0_over_a: f64) -> f64 {
         let x = x0_over_a.clamp(0.0, 1.0);
-        let last = self.nodes.len() - 2;
-        let i = ((x / self.step) as usize).min(last);
-        let t = (x - i as f64 * self.step) / self.step;
-        let (y0, s0) = self.nodes[i];
-        let (y1, s1) = self.nodes[i + 1];
-        let h = self.step;
+        let mut piece = 0;
+        while piece + 1 < self.pieces.len() && x >= self.piece_starts[piece + 1] {
+            piece += 1;
+        }
+        let (h, first) = self.pieces[piece];
+        let lo = self.piece_starts[piece];
+        let last_node = if piece + 1 < self.pieces.len() { self.pieces[piece + 1].1 - 1 } else { self.nodes.len() - 1 };
+        let i = (((x - lo) / h) as usize).min(last_node - first - 1);
+        let t = (x - lo - i as f64 * h) / h;
+        let (y0, s0) = self.nodes[first + i];
+        let (y1, s1) = self.nodes[first + i + 1];
         let t2 = t * t;
         let t3 = t2 * t;
-        let remainder = (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
             + (t3 - 2.0 * t2 + t) * h * s0
             + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * h * s1;
-        remainder + self.line.closed_form(x)
+            + (t3 - t2) * h * s1
     }
 
     /// The bound on `|eval - line.eval|`.
@@ -69,9 +93,9 @@ impl InfluenceTable {
         self.interpolation_error
     }
 
-    /// Grid intervals used.
+    /// Grid intervals used, over all pieces.
     pub fn intervals(&self) -> usize {
-        self.nodes.len() - 1
+        self.nodes.len() - self.pieces.len()
     }
 }
 

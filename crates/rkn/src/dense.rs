@@ -81,10 +81,25 @@ impl Step<'_> {
 
     /// `q(t)` and `q'(t)` of every component, for `t` in the step.
     pub fn interpolate(&self, t: f64, q: &mut [f64], v: &mut [f64]) {
+        let h = self.h();
+        let (w, dw) = hermite_basis((t - self.t0) / h);
+        let (h1, h2) = (h, h * h);
         for i in 0..self.q0.len() {
-            let (qi, vi) = self.component(i, t);
+            let data = [
+                self.q0[i],
+                h1 * self.v0[i],
+                h2 * self.a0[i],
+                self.q1[i],
+                h1 * self.v1[i],
+                h2 * self.a1[i],
+            ];
+            let (mut qi, mut dqi) = (0.0, 0.0);
+            for k in 0..6 {
+                qi += w[k] * data[k];
+                dqi += dw[k] * data[k];
+            }
             q[i] = qi;
-            v[i] = vi;
+            v[i] = dqi / h;
         }
     }
 }

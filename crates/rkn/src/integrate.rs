@@ -250,18 +250,31 @@ pub fn integrate<const S: usize>(
                 continue;
             }
             let ci = tableau.c[i];
+            let a_bar = &tableau.a_bar[i];
+            ws.q_stage.copy_from_slice(&ws.q);
             for d in 0..n {
-                let mut acc_q = 0.0;
-                let mut acc_v = 0.0;
-                for j in 0..i {
-                    let kj = done[j * n + d];
-                    acc_q += tableau.a_bar[i][j] * kj;
-                    if let Some(a) = &tableau.a {
-                        acc_v += a[i][j] * kj;
+                ws.q_stage[d] += ci * step * ws.v[d];
+            }
+            for (j, &coefficient) in a_bar.iter().enumerate().take(i) {
+                if coefficient != 0.0 {
+                    let scale = step * step * coefficient;
+                    for (qs, k) in ws.q_stage.iter_mut().zip(&done[j * n..(j + 1) * n]) {
+                        *qs += scale * k;
                     }
                 }
-                ws.q_stage[d] = ws.q[d] + ci * step * ws.v[d] + step * step * acc_q;
-                ws.v_stage[d] = ws.v[d] + step * acc_v;
+            }
+            // Velocity stages only for systems that read them.
+            if velocity {
+                ws.v_stage.copy_from_slice(&ws.v);
+                if let Some(a) = &tableau.a {
+                    for (j, &coefficient) in a[i].iter().enumerate().take(i) {
+                        if coefficient != 0.0 {
+                            for (vs, k) in ws.v_stage.iter_mut().zip(&done[j * n..(j + 1) * n]) {
+                                *vs += step * coefficient * k;
+                            }
+                        }
+                    }
+                }
             }
             system.accel(t + ci * step, &ws.q_stage, &ws.v_stage, k_i);
             stats.evaluations += 1;
