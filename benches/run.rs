@@ -27,7 +27,11 @@ fn bench_run(c: &mut Criterion) {
     let crossing = Crossing::new(&scenario).unwrap();
     let vehicle = crossing.sprung_mass(&vehicle_spec, scenario.load.g);
     c.bench_function("run/crossing_fig11_paper_step", |b| {
-        b.iter(|| crossing.run(black_box(&vehicle), scenario.solver.integration, false).unwrap())
+        b.iter(|| {
+            crossing
+                .run(black_box(&vehicle), scenario.solver.integration, false)
+                .unwrap()
+        })
     });
 }
 

@@ -405,6 +405,9 @@ pub fn display_number(value: f64) -> String {
 /// The plate's own checks, named by their config keys.
 fn plate_error(error: ModeError, span: f64, width: f64) -> ConfigError {
     let key = |name: &str| {
+        if name == "h / sqrt(dx*dy)" {
+            return "bridge.h / sqrt(bridge.dx * bridge.dy)".to_string();
+        }
         name.split(" / ")
             .map(|part| format!("bridge.{part}"))
             .collect::<Vec<_>>()

@@ -273,7 +273,9 @@ impl Crossing {
         let v0 = vec![0.0; dim];
         // (t, q, v, a) of every step end, flat, with room for the expected steps.
         let expected = match integration {
-            Integration::PaperFixed { step } => (t_end / (step * shortest_period)).ceil() as usize + 2,
+            Integration::PaperFixed { step } => {
+                (t_end / (step * shortest_period)).ceil() as usize + 2
+            }
             Integration::Adaptive { .. } => 64,
         };
         let mut times = Vec::with_capacity(expected);
@@ -330,7 +332,11 @@ impl Crossing {
             }
         }
         .map_err(Error::Integration)?;
-        let history = History { times: &times, states: &states, dim };
+        let history = History {
+            times: &times,
+            states: &states,
+            dim,
+        };
         let per_point = |shape: &dyn Fn(&crate::bridge::ModalTerm, usize) -> f64| -> Vec<Vec<f64>> {
             (0..self.statics.len())
                 .map(|i| {
@@ -390,7 +396,11 @@ impl Crossing {
                 eval.quantity(*quantity, t, &scratch.a)
             };
             let (t_peak, v_peak) = brent_max(&mut f, lo, times[s], hi, value);
-            let (t_best, v_best) = if v_peak >= value { (t_peak, v_peak) } else { (times[s], value) };
+            let (t_best, v_best) = if v_peak >= value {
+                (t_peak, v_peak)
+            } else {
+                (times[s], value)
+            };
             peaks.push(Peak {
                 value: v_best,
                 x: vehicle.speed * t_best / self.span,
@@ -415,7 +425,11 @@ impl Crossing {
         });
         let mut samples = Vec::new();
         if record {
-            let mut instants: Vec<(f64, Option<usize>)> = times.iter().enumerate().map(|(s, &t)| (t, Some(s))).collect();
+            let mut instants: Vec<(f64, Option<usize>)> = times
+                .iter()
+                .enumerate()
+                .map(|(s, &t)| (t, Some(s)))
+                .collect();
             instants.extend(peaks.iter().map(|p| (p.t, None)));
             // Peaks sort after step samples at equal times, and a sample whose
             // nanosecond coincides with an earlier one is dropped, so log
@@ -622,7 +636,11 @@ impl History<'_> {
     /// The dense-output state at `t`, with its exact acceleration.
     fn at(&self, system: &CoupledSystem, t: f64, out: &mut Scratch) {
         let last = self.times.len() - 2;
-        let s = self.times.partition_point(|&x| x <= t).saturating_sub(1).min(last);
+        let s = self
+            .times
+            .partition_point(|&x| x <= t)
+            .saturating_sub(1)
+            .min(last);
         let (q0, v0, a0) = self.state(s);
         let (q1, v1, a1) = self.state(s + 1);
         let step = Step {
@@ -684,7 +702,11 @@ fn brent_max(f: &mut impl FnMut(f64) -> f64, lo: f64, mid: f64, hi: f64, f_mid: 
             e = if x < m { b - x } else { a - x };
             d = GOLDEN * e;
         }
-        let u = if d.abs() >= tol { x + d } else { x + tol.copysign(d) };
+        let u = if d.abs() >= tol {
+            x + d
+        } else {
+            x + tol.copysign(d)
+        };
         let fu = -f(u);
         if fu <= fx {
             if u < x {

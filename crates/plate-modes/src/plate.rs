@@ -33,6 +33,10 @@ pub const MIN_ASPECT: f64 = 1e-3;
 pub const MIN_RATIO: f64 = 1e-8;
 /// Smallest `H/D_y` accepted: a nearly torsion-free plate is representable.
 pub const MIN_TORSION_RATIO: f64 = 1e-16;
+/// Largest `H/sqrt(D_x D_y)` accepted (1 for an isotropic plate, 0.1 to 2 for
+/// grillages): beyond it the static strip solutions lose digits to
+/// cancellation (1e-8 relative at 1e5, measured against 450-digit arithmetic).
+pub const MAX_TORSION_DOMINANCE: f64 = 100.0;
 
 /// An orthotropic plate simply supported at `x = 0, a` and free at `y = ±b/2`.
 ///
@@ -62,8 +66,9 @@ impl Plate {
     /// `0 <= D_1 < sqrt(D_x D_y)`, so that the strain energy is positive
     /// definite and every frequency is real and positive. Values must also lie
     /// within `[MIN_VALUE, MAX_VALUE]`, `b/a` within `[1e-3, 1e3]`, `D_x/D_y`
-    /// within `[1e-8, 1e8]` and `H/D_y` within `[1e-16, 1e8]`, so that every
-    /// harmonic up to `m = 500` stays representable.
+    /// within `[1e-8, 1e8]`, `H/D_y` within `[1e-16, 1e8]` and
+    /// `H/sqrt(D_x D_y)` at most 100, so that every harmonic up to `m = 500`
+    /// stays representable and accurate.
     pub fn new(
         span: f64,
         width: f64,
@@ -97,6 +102,12 @@ impl Plate {
             ("width / span", width / span, MIN_ASPECT, 1.0 / MIN_ASPECT),
             ("dx / dy", dx / dy, MIN_RATIO, 1.0 / MIN_RATIO),
             ("h / dy", h / dy, MIN_TORSION_RATIO, 1.0 / MIN_RATIO),
+            (
+                "h / sqrt(dx*dy)",
+                h / (dx.sqrt() * dy.sqrt()),
+                0.0,
+                MAX_TORSION_DOMINANCE,
+            ),
         ] {
             if !(min..=max).contains(&value) {
                 return Err(ModeError::OutOfScale {

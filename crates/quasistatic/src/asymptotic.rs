@@ -108,11 +108,20 @@ pub fn beam_strip_slope(p: u32, theta0: f64, theta: f64, epsilon: f64) -> f64 {
 /// crosses a multiple of `2π`: between them the sum is a polynomial in `θ₀`
 /// (of degree `p + 1`, or `p` for a point load).
 pub fn beam_strip_breakpoints(theta: f64, epsilon: f64) -> Vec<f64> {
-    let e = if epsilon < POINT_LOAD_EPSILON { 0.0 } else { epsilon };
+    let e = if epsilon < POINT_LOAD_EPSILON {
+        0.0
+    } else {
+        epsilon
+    };
     let mut out = Vec::new();
     for n in -2..=2 {
         let turn = 2.0 * PI * f64::from(n);
-        for candidate in [turn - e + theta, e + theta - turn, turn - e - theta, e - theta - turn] {
+        for candidate in [
+            turn - e + theta,
+            e + theta - turn,
+            turn - e - theta,
+            e - theta - turn,
+        ] {
             if candidate > 0.0 && candidate < PI {
                 out.push(candidate);
             }

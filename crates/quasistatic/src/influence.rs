@@ -134,7 +134,6 @@ impl InfluenceLine {
         )
     }
 
-
     /// A bound on the fourth derivative of the line in `x₀/a` between the
     /// closed form's breakpoints: `Σ |R_m| (mπ)⁴` for the remainder plus
     /// `|A| π⁴` times the closed form's bound.
@@ -346,13 +345,19 @@ pub fn influence_lines(
         });
         // With complex roots the remainder oscillates in m with period
         // 2π / (|ν|/κ · κ₁ · d); the tail estimate's windows must span it.
-        let oscillation = ratios.oscillation() * kappa_1 * nearest_mark(patch.lane, w, p.y);
+        // Over more terms than it takes the slowest correction to decay by
+        // e^{-10} the oscillation no longer matters (|ν| ≪ μ, near-repeated
+        // roots), so that caps the window.
+        let nearest = nearest_mark(patch.lane, w, p.y);
+        let oscillation = ratios.oscillation() * kappa_1 * nearest;
         let period = if oscillation > 0.0 {
             2.0 * PI / oscillation
         } else {
             0.0
         };
-        let window = (period.ceil() as usize).clamp(MIN_WINDOW, params.max_terms / 4 + 1);
+        let decay_terms = 10.0 / (ratios.slowest_decay() * kappa_1 * nearest);
+        let window =
+            (period.min(decay_terms).ceil() as usize).clamp(MIN_WINDOW, params.max_terms / 4 + 1);
         builders.push(Builder {
             window,
             theta,
@@ -400,7 +405,7 @@ pub fn influence_lines(
                 if m < 2 * b.window {
                     continue;
                 }
-                let scale = b.closed_scale[q] + b.envelope_sum[q];
+                let scale = line_scale(&b.closed_scale, &b.envelope_sum, q);
                 let tail = tail_estimate(&b.recent[q]);
                 if tail <= params.tolerance * scale || scale == 0.0 {
                     b.done[q] = Some(SeriesInfo {
@@ -419,7 +424,7 @@ pub fn influence_lines(
             let info = match b.done[q] {
                 Some(info) => info,
                 None => {
-                    let scale = b.closed_scale[q] + b.envelope_sum[q];
+                    let scale = line_scale(&b.closed_scale, &b.envelope_sum, q);
                     return Err(QuasistaticError::NotConverged {
                         y: p.y,
                         terms: remainder.len(),
@@ -448,6 +453,18 @@ pub fn influence_lines(
         });
     }
     Ok(out)
+}
+
+/// The scale a line's tolerance is relative to: its closed-form part plus the
+/// sum of its remainder's envelope. The two moments share the larger of their
+/// scales, so that `M_y` at a free edge, identically zero and summed from
+/// rounding alone, is held to the accuracy of `M_x` there.
+fn line_scale(closed: &[f64; 3], envelope: &[f64; 3], q: usize) -> f64 {
+    let own = |k: usize| closed[k] + envelope[k];
+    match q {
+        0 => own(0),
+        _ => own(1).max(own(2)),
+    }
 }
 
 /// The tail `Σ_{m>M} E_m` estimated from the envelope's last `2W` terms: with

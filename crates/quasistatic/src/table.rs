@@ -53,7 +53,11 @@ impl InfluenceTable {
             piece_starts.push(lo);
             pieces.push((h, nodes.len()));
             nodes.extend((0..=intervals).map(|i| {
-                let x = if i == intervals { hi } else { lo + h * i as f64 };
+                let x = if i == intervals {
+                    hi
+                } else {
+                    lo + h * i as f64
+                };
                 line.value_and_slope(x)
             }));
         }
@@ -75,7 +79,11 @@ impl InfluenceTable {
         }
         let (h, first) = self.pieces[piece];
         let lo = self.piece_starts[piece];
-        let last_node = if piece + 1 < self.pieces.len() { self.pieces[piece + 1].1 - 1 } else { self.nodes.len() - 1 };
+        let last_node = if piece + 1 < self.pieces.len() {
+            self.pieces[piece + 1].1 - 1
+        } else {
+            self.nodes.len() - 1
+        };
         let i = (((x - lo) / h) as usize).min(last_node - first - 1);
         let t = (x - lo - i as f64 * h) / h;
         let (y0, s0) = self.nodes[first + i];

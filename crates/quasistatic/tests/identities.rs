@@ -444,3 +444,43 @@ fn table_stays_within_its_bound() {
         }
     }
 }
+
+/// Regressions from an independent review: a point on a free edge that the
+/// patch touches (where `M_y` is identically zero and only rounding is
+/// summed) converges; and near-repeated roots (`H` one ulp below
+/// `sqrt(Dx Dy)`) take as few terms as exactly repeated ones.
+#[test]
+fn edge_points_and_near_repeated_roots_converge() {
+    let plate = Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap();
+    for e in [0.00125, 0.005, 0.0125, 0.01875] {
+        let lane = 0.5 - 2.0 * e;
+        let lines = influence_lines(
+            &plate,
+            &Patch { lane, half_side: e },
+            &[Point { x: 0.5, y: 0.5 }],
+            &SeriesParams::default(),
+        );
+        let lines = lines.unwrap_or_else(|err| panic!("e/a = {e}: {err}"));
+        assert!(lines[0].moment_y.eval(0.5).abs() <= 1e-9 * lines[0].moment_x.eval(0.5).abs());
+    }
+    let exact = Plate::new(5.0, 5.0, 1.0, 1.0, 1.0, 0.3, 1.0).unwrap();
+    let below = Plate::new(5.0, 5.0, 1.0, 1.0, 1.0 - f64::EPSILON, 0.3, 1.0).unwrap();
+    let patch = Patch {
+        lane: 0.0,
+        half_side: 0.025,
+    };
+    let point = [Point { x: 0.5, y: 0.0 }];
+    let a = &lines_of(&exact, &patch, &point)[0];
+    let b = &lines_of(&below, &patch, &point)[0];
+    assert!(
+        b.moment_x.info().terms <= 3 * a.moment_x.info().terms.max(50),
+        "{} vs {}",
+        b.moment_x.info().terms,
+        a.moment_x.info().terms
+    );
+    assert!((a.moment_x.eval(0.5) - b.moment_x.eval(0.5)).abs() <= 1e-9 * a.moment_x.eval(0.5));
+}
+
+fn lines_of(plate: &Plate, patch: &Patch, points: &[Point]) -> Vec<PointLines> {
+    influence_lines(plate, patch, points, &SeriesParams::default()).unwrap()
+}

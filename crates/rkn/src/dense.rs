@@ -38,7 +38,7 @@ pub struct Step<'a> {
     pub t0: f64,
     /// End of the step.
     pub t1: f64,
-    /// `q`, `q'`, `q''` at `t0`.
+    /// `q` at `t0`.
     pub q0: &'a [f64],
     /// `q'` at `t0`.
     pub v0: &'a [f64],

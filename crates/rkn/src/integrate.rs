@@ -183,11 +183,23 @@ pub fn integrate<const S: usize>(
         });
     }
     let span = t_end - t0;
+    if !span.is_finite() {
+        return Err(RknError::InvalidInput {
+            reason: "the interval t_end - t0 overflows",
+        });
+    }
+    // The smallest step that still advances t everywhere on the interval.
+    let resolution = 4.0 * f64::EPSILON * t0.abs().max(t_end.abs());
     let (mut h, adaptive) = match control {
         StepControl::Fixed { step } => {
             if !(step.is_finite() && step > 0.0) {
                 return Err(RknError::InvalidInput {
                     reason: "the fixed step must be positive and finite",
+                });
+            }
+            if step <= resolution && span > 0.0 {
+                return Err(RknError::InvalidInput {
+                    reason: "the fixed step is below the resolution of t on this interval",
                 });
             }
             (step, None)
@@ -207,6 +219,13 @@ pub fn integrate<const S: usize>(
                 return Err(RknError::InvalidInput {
                     reason: "tolerances must be >= 0, not both 0, and max_step > 0",
                 });
+            }
+            if let Some(h0) = initial_step {
+                if !(h0.is_finite() && h0 > resolution) {
+                    return Err(RknError::InvalidInput {
+                        reason: "the initial step must be finite and above the resolution of t",
+                    });
+                }
             }
             let h0 = initial_step.unwrap_or(0.01 * span).min(max_step);
             (h0, Some((rtol, atol, max_step)))
@@ -235,9 +254,11 @@ pub fn integrate<const S: usize>(
     const MAX_STEPS: usize = 100_000_000;
     while t < t_end {
         let remaining = t_end - t;
-        let last = h >= remaining * (1.0 - 4.0 * f64::EPSILON);
+        // A remainder within a hair of the step (rounding of earlier steps) is
+        // taken in this step rather than left as a sliver of a few ulp.
+        let last = h * (1.0 + 1e-9) >= remaining;
         let step = if last { remaining } else { h };
-        if adaptive.is_some() && step <= 16.0 * f64::EPSILON * t.abs().max(span) {
+        if adaptive.is_some() && !last && step <= 16.0 * f64::EPSILON * t.abs().max(span) {
             return Err(RknError::StepTooSmall { t, h: step });
         }
         // Stage 1 is the acceleration at the start of the step.
@@ -301,8 +322,19 @@ pub fn integrate<const S: usize>(
                     .max((step * ev).abs() / scale_v);
             }
         }
-        if ws.q_new.iter().chain(&ws.v_new).any(|x| !x.is_finite()) {
-            return Err(RknError::NonFinite { t });
+        let finite = error.is_finite()
+            && ws
+                .q_new
+                .iter()
+                .chain(&ws.v_new)
+                .chain(&ws.stages[..n * S])
+                .all(|x| x.is_finite());
+        if !finite {
+            if adaptive.is_none() {
+                return Err(RknError::NonFinite { t });
+            }
+            // An overflowing trial step is rejected like an inaccurate one.
+            error = f64::INFINITY;
         }
         if let Some((_, _, max_step)) = adaptive {
             // Elementary controller on the embedded (lower) order.
@@ -315,6 +347,9 @@ pub fn integrate<const S: usize>(
             if error > 1.0 {
                 stats.rejected += 1;
                 h = step * factor.min(1.0);
+                if h <= 16.0 * f64::EPSILON * t.abs().max(span) {
+                    return Err(RknError::StepTooSmall { t, h });
+                }
                 continue;
             }
             h = (step * factor).min(max_step);
