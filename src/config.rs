@@ -427,7 +427,11 @@ fn plate_error(error: ModeError, span: f64, width: f64) -> ConfigError {
         } => out_of_range(
             &key(name),
             display_number(value),
-            format!("must lie between {min:e} and {max:e}"),
+            if min == 0.0 {
+                format!("must not exceed {}", display_number(max))
+            } else {
+                format!("must lie between {min:e} and {max:e}")
+            },
         ),
         ModeError::NegativeD1 { value } => out_of_range(
             "bridge.d1",
