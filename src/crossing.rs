@@ -665,7 +665,7 @@ impl History<'_> {
 fn brent_max(f: &mut impl FnMut(f64) -> f64, lo: f64, mid: f64, hi: f64, f_mid: f64) -> (f64, f64) {
     const GOLDEN: f64 = 0.381_966_011_250_105;
     let (mut a, mut b) = (lo, hi);
-    if !(b > a) {
+    if b.partial_cmp(&a) != Some(std::cmp::Ordering::Greater) {
         return (mid, f_mid);
     }
     let tol = 1e-9 * (b - a);

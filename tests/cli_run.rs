@@ -24,7 +24,7 @@ fn scratch(name: &str) -> PathBuf {
     scratch_dir("cli_run").join(name)
 }
 
-fn run_case(extra: &[&str], mcap: &PathBuf, summary: &PathBuf) {
+fn run_case(extra: &[&str], mcap: &std::path::Path, summary: &std::path::Path) {
     let out = bridgedyn()
         .args(["run", "configs/beam-and-slab.toml"])
         .args(FIG11)
@@ -229,4 +229,44 @@ fn contact_loss_is_warned_once_and_reported() {
         err.contains(&format!("{x:.4}"))
             && summary["interaction_force"]["min"].as_f64().unwrap() < 0.0
     );
+}
+
+/// Every shipped history-figure config runs; with δ3 = 0.75 the spring starts
+/// compressed by 0.75 Mg/k, so `R(0) = 1.75 Mg` exactly (Fig. 16's largest
+/// force, since its load bottoms late).
+#[test]
+fn paper_history_configs_run() {
+    let folder = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/paper");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(folder).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if !name.starts_with("fig1") || !name.ends_with(".toml") {
+            continue;
+        }
+        let out = bridgedyn()
+            .args(["run", path.to_str().unwrap(), "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let force = &summary["interaction_force"];
+        assert!(
+            force["max"].as_f64().unwrap() > 1.0 && force["min"].as_f64().unwrap() < 1.0,
+            "{name}"
+        );
+        if name == "fig16.toml" {
+            let x = force["x_at_max"].as_f64().unwrap();
+            assert!(
+                (force["max"].as_f64().unwrap() - 1.75).abs() <= 1e-12 && x <= 1e-9,
+                "{force}"
+            );
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, 7, "Figs. 10-16");
 }

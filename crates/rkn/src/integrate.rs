@@ -220,12 +220,12 @@ pub fn integrate<const S: usize>(
                     reason: "tolerances must be >= 0, not both 0, and max_step > 0",
                 });
             }
-            if let Some(h0) = initial_step {
-                if !(h0.is_finite() && h0 > resolution) {
-                    return Err(RknError::InvalidInput {
-                        reason: "the initial step must be finite and above the resolution of t",
-                    });
-                }
+            if let Some(h0) = initial_step
+                && !(h0.is_finite() && h0 > resolution)
+            {
+                return Err(RknError::InvalidInput {
+                    reason: "the initial step must be finite and above the resolution of t",
+                });
             }
             let h0 = initial_step.unwrap_or(0.01 * span).min(max_step);
             (h0, Some((rtol, atol, max_step)))
