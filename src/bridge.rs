@@ -16,8 +16,7 @@ use crate::statics::MAX_SERIES_TERMS;
 use plate_modes::modes;
 use quasistatic::asymptotic::beam_strip_sum;
 use quasistatic::{
-    Extreme, InfluenceTable, Patch, Point, SeriesParams, extreme_of, influence_lines,
-    static_extreme,
+    Extreme, LinesTable, Patch, Point, SeriesParams, extreme_of, influence_lines, static_extreme,
 };
 use std::f64::consts::PI;
 
@@ -128,29 +127,32 @@ impl ModalBasis {
     }
 }
 
-/// A static influence line along the lane, `x₀/a ↦ δ`.
+/// The static influence lines of one point along the lane,
+/// `x₀/a ↦ (δ_D, δ_M)`.
 #[derive(Debug, Clone)]
-pub enum StaticLine {
-    /// The plate's Lévy series, tabulated.
-    Plate(InfluenceTable),
-    /// The beam's closed form `scale · Σ sin mθ₀ sin mθ sinc mε / m^p`.
-    Beam {
-        scale: f64,
-        power: u32,
-        epsilon: f64,
-    },
+pub enum StaticLines {
+    /// The plate's Lévy series, both lines tabulated on one grid.
+    Plate(LinesTable<2>),
+    /// The beam's closed forms `(2a/(π⁴ b)) S₄` and `(2a/(π² b)) S₂`, with
+    /// `S_p = Σ sin mθ₀ sin mθ sinc mε / m^p` at midspan.
+    Beam { a_over_b: f64, epsilon: f64 },
 }
 
-impl StaticLine {
-    /// The coefficient with the load at `x₀/a` (midspan output points).
-    pub fn eval(&self, x0_over_a: f64) -> f64 {
+impl StaticLines {
+    /// `(δ_D, δ_M)` with the load at `x₀/a` (midspan output points).
+    pub fn eval(&self, x0_over_a: f64) -> (f64, f64) {
         match self {
-            Self::Plate(table) => table.eval(x0_over_a),
-            Self::Beam {
-                scale,
-                power,
-                epsilon,
-            } => scale * beam_strip_sum(*power, PI * x0_over_a, PI / 2.0, *epsilon),
+            Self::Plate(table) => {
+                let [d, m] = table.eval(x0_over_a);
+                (d, m)
+            }
+            Self::Beam { a_over_b, epsilon } => {
+                let theta0 = PI * x0_over_a;
+                (
+                    2.0 * a_over_b / PI.powi(4) * beam_strip_sum(4, theta0, PI / 2.0, *epsilon),
+                    2.0 * a_over_b / (PI * PI) * beam_strip_sum(2, theta0, PI / 2.0, *epsilon),
+                )
+            }
         }
     }
 }
@@ -160,10 +162,8 @@ impl StaticLine {
 pub struct PointStaticLines {
     /// `y/b`.
     pub y: f64,
-    /// `δ_D(x₀)`.
-    pub deflection: StaticLine,
-    /// `δ_M(x₀)`, per unit width.
-    pub moment: StaticLine,
+    /// `(δ_D, δ_M)(x₀)`, the moment per unit width.
+    pub lines: StaticLines,
     /// Signed extreme of `δ_D`.
     pub deflection_extreme: Extreme,
     /// Signed extreme of `δ_M`.
@@ -198,13 +198,9 @@ pub fn static_lines(scenario: &Scenario) -> Result<Vec<PointStaticLines>, Error>
                     let (dx, mx) = (static_extreme(&l.deflection), static_extreme(&l.moment_x));
                     PointStaticLines {
                         y: l.point.y,
-                        deflection: StaticLine::Plate(InfluenceTable::new(
-                            &l.deflection,
-                            tolerance * dx.value.abs(),
-                        )),
-                        moment: StaticLine::Plate(InfluenceTable::new(
-                            &l.moment_x,
-                            tolerance * mx.value.abs(),
+                        lines: StaticLines::Plate(LinesTable::new(
+                            [&l.deflection, &l.moment_x],
+                            [tolerance * dx.value.abs(), tolerance * mx.value.abs()],
                         )),
                         deflection_extreme: dx,
                         moment_extreme: mx,
@@ -214,21 +210,13 @@ pub fn static_lines(scenario: &Scenario) -> Result<Vec<PointStaticLines>, Error>
         }
         BridgeModel::Beam => {
             // W Dx/(P a²) = (2a/(π⁴ b)) S₄ and M/(P b) = (2a/(π² b)) S₂.
-            let a_over_b = plate.span() / plate.width();
-            let epsilon = PI * scenario.load.patch;
-            let deflection = StaticLine::Beam {
-                scale: 2.0 * a_over_b / PI.powi(4),
-                power: 4,
-                epsilon,
-            };
-            let moment = StaticLine::Beam {
-                scale: 2.0 * a_over_b / (PI * PI),
-                power: 2,
-                epsilon,
+            let lines = StaticLines::Beam {
+                a_over_b: plate.span() / plate.width(),
+                epsilon: PI * scenario.load.patch,
             };
             let (dx, mx) = (
-                extreme_of(|x| deflection.eval(x)),
-                extreme_of(|x| moment.eval(x)),
+                extreme_of(|x| lines.eval(x).0),
+                extreme_of(|x| lines.eval(x).1),
             );
             Ok(scenario
                 .output
@@ -236,8 +224,7 @@ pub fn static_lines(scenario: &Scenario) -> Result<Vec<PointStaticLines>, Error>
                 .iter()
                 .map(|&y| PointStaticLines {
                     y,
-                    deflection: deflection.clone(),
-                    moment: moment.clone(),
+                    lines: lines.clone(),
                     deflection_extreme: dx,
                     moment_extreme: mx,
                 })

@@ -411,14 +411,43 @@ impl Crossing {
             if s == 0 {
                 return 0.0;
             }
+            // R crosses zero in [t_{s-1}, t_s]: regula falsi with the Illinois
+            // modification, to 1e-12 of the crossing time.
+            let mut force_at = |t: f64| {
+                history.at(&system, t, &mut scratch);
+                eval.force(&scratch.a)
+            };
             let (mut lo, mut hi) = (times[s - 1], times[s]);
-            while hi - lo > 1e-12 * t_end {
-                let mid = 0.5 * (lo + hi);
-                history.at(&system, mid, &mut scratch);
-                if eval.force(&scratch.a) < 0.0 {
-                    hi = mid
+            let (mut f_lo, mut f_hi) = (force_at(lo), force_at(hi));
+            let mut side = 0;
+            for _ in 0..100 {
+                if hi - lo <= 1e-12 * t_end {
+                    break;
+                }
+                let mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+                let mid = if mid > lo && mid < hi {
+                    mid
                 } else {
-                    lo = mid
+                    0.5 * (lo + hi)
+                };
+                let f_mid = force_at(mid);
+                if f_mid < 0.0 {
+                    hi = mid;
+                    f_hi = f_mid;
+                    if side == -1 {
+                        f_lo *= 0.5;
+                    }
+                    side = -1;
+                } else {
+                    lo = mid;
+                    f_lo = f_mid;
+                    if side == 1 {
+                        f_hi *= 0.5;
+                    }
+                    side = 1;
+                }
+                if f_mid == 0.0 {
+                    break;
                 }
             }
             vehicle.speed * hi / self.span
@@ -532,7 +561,7 @@ impl Evaluator<'_> {
     fn deflection(&self, i: usize, t: f64, a: &[f64]) -> f64 {
         let c = self.crossing;
         let (x0, r) = self.load(t, a);
-        r * c.span * c.span / c.dx * c.statics[i].deflection.eval(x0)
+        r * c.span * c.span / c.dx * c.statics[i].lines.eval(x0).0
             - Self::inertia(a, &self.deflection_inertia[i])
     }
 
@@ -540,12 +569,18 @@ impl Evaluator<'_> {
     fn moment(&self, i: usize, t: f64, a: &[f64]) -> f64 {
         let c = self.crossing;
         let (x0, r) = self.load(t, a);
-        r * c.statics[i].moment.eval(x0) - Self::inertia(a, &self.moment_inertia[i])
+        r * c.statics[i].lines.eval(x0).1 - Self::inertia(a, &self.moment_inertia[i])
     }
 
     /// `(W, M_x)` at output point `i`.
     fn responses(&self, i: usize, t: f64, a: &[f64]) -> (f64, f64) {
-        (self.deflection(i, t, a), self.moment(i, t, a))
+        let c = self.crossing;
+        let (x0, r) = self.load(t, a);
+        let (delta_d, delta_m) = c.statics[i].lines.eval(x0);
+        (
+            r * c.span * c.span / c.dx * delta_d - Self::inertia(a, &self.deflection_inertia[i]),
+            r * delta_m - Self::inertia(a, &self.moment_inertia[i]),
+        )
     }
 
     fn afd(&self, i: usize, w: f64) -> f64 {
@@ -608,7 +643,6 @@ struct History<'a> {
 /// Buffers for an interpolated state.
 struct Scratch {
     q: Vec<f64>,
-    v: Vec<f64>,
     a: Vec<f64>,
 }
 
@@ -616,7 +650,6 @@ impl Scratch {
     fn new(dim: usize) -> Self {
         Self {
             q: vec![0.0; dim],
-            v: vec![0.0; dim],
             a: vec![0.0; dim],
         }
     }
@@ -653,22 +686,23 @@ impl History<'_> {
             v1,
             a1,
         };
-        step.interpolate(t, &mut out.q, &mut out.v);
+        // The system does not read velocities: positions suffice.
+        step.interpolate_position(t, &mut out.q);
         system.accel(t, &out.q, &mut out.a);
     }
 }
 
 /// The maximum of `f` on `[lo, hi]`, bracketed by `mid` with `f(mid) =
 /// f_mid`: Brent's method (parabolic interpolation with golden-section
-/// safeguards; Brent 1973, ch. 5) on `-f`, to a relative `1e-9` of the
-/// bracket.
+/// safeguards; Brent 1973, ch. 5) on `-f`, to `1e-8` of the bracket: the
+/// peak value is then exact to about `1e-16` relative, as it is flat there.
 fn brent_max(f: &mut impl FnMut(f64) -> f64, lo: f64, mid: f64, hi: f64, f_mid: f64) -> (f64, f64) {
     const GOLDEN: f64 = 0.381_966_011_250_105;
     let (mut a, mut b) = (lo, hi);
     if b.partial_cmp(&a) != Some(std::cmp::Ordering::Greater) {
         return (mid, f_mid);
     }
-    let tol = 1e-9 * (b - a);
+    let tol = 1e-8 * (b - a);
     let (mut x, mut w, mut v) = (mid, mid, mid);
     let (mut fx, mut fw, mut fv) = (-f_mid, -f_mid, -f_mid);
     let (mut d, mut e) = (0.0_f64, 0.0_f64);

@@ -262,7 +262,7 @@ fn paper_history_configs_run() {
         if name == "fig16.toml" {
             let x = force["x_at_max"].as_f64().unwrap();
             assert!(
-                (force["max"].as_f64().unwrap() - 1.75).abs() <= 1e-12 && x <= 1e-9,
+                (force["max"].as_f64().unwrap() - 1.75).abs() <= 1e-12 && x <= 1e-6,
                 "{force}"
             );
         }

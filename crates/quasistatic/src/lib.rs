@@ -33,4 +33,4 @@ pub use error::QuasistaticError;
 pub use influence::{
     InfluenceLine, Patch, Point, PointLines, Quantity, SeriesInfo, SeriesParams, influence_lines,
 };
-pub use table::{Extreme, InfluenceTable, extreme_of, static_extreme};
+pub use table::{Extreme, InfluenceTable, LinesTable, extreme_of, static_extreme};

@@ -14,33 +14,45 @@ use crate::influence::InfluenceLine;
 /// The largest grid the table will use.
 pub const MAX_INTERVALS: usize = 1 << 16;
 
-/// A tabulated influence line.
+/// `N` influence lines tabulated on one shared grid, so that reading all of
+/// them at a load position costs one lookup.
 #[derive(Debug, Clone, PartialEq)]
-pub struct InfluenceTable {
+pub struct LinesTable<const N: usize> {
     /// Start of each piece in `x₀/a`, ascending, with `1` appended.
     piece_starts: Vec<f64>,
-    /// Per piece: its step and the index of its first node.
-    pieces: Vec<(f64, usize)>,
-    /// `(δ, dδ/d(x₀/a))` at every node, piece after piece.
-    nodes: Vec<(f64, f64)>,
-    interpolation_error: f64,
+    /// Per piece: its step, the inverse, the index of its first node and its
+    /// number of intervals.
+    pieces: Vec<(f64, f64, usize, usize)>,
+    /// `(δ, dδ/d(x₀/a))` of each line at every node, piece after piece.
+    nodes: Vec<[(f64, f64); N]>,
+    interpolation_errors: [f64; N],
 }
 
-impl InfluenceTable {
-    /// Tabulates `line` so that the interpolation error bound is at most
-    /// `tolerance` (absolute, in the coefficient's units), within
-    /// [`MAX_INTERVALS`] intervals in all.
-    pub fn new(line: &InfluenceLine, tolerance: f64) -> Self {
-        let bound = line.fourth_derivative_bound();
-        let step = if bound > 0.0 && tolerance > 0.0 {
-            (384.0 * tolerance / bound).powf(0.25)
-        } else {
-            1.0
-        }
-        .clamp(1.0 / MAX_INTERVALS as f64, 1.0 / 16.0);
+impl<const N: usize> LinesTable<N> {
+    /// Tabulates `lines` on a common grid fine enough for every line's
+    /// `tolerance` (absolute, in its units), within [`MAX_INTERVALS`]; the
+    /// pieces end at the breakpoints of every line.
+    pub fn new(lines: [&InfluenceLine; N], tolerances: [f64; N]) -> Self {
+        let bounds = lines.map(InfluenceLine::fourth_derivative_bound);
+        let step = bounds
+            .iter()
+            .zip(&tolerances)
+            .map(|(&bound, &tolerance)| {
+                if bound > 0.0 && tolerance > 0.0 {
+                    (384.0 * tolerance / bound).powf(0.25)
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0_f64, f64::min)
+            .clamp(1.0 / MAX_INTERVALS as f64, 1.0 / 16.0);
         let mut edges = vec![0.0];
-        edges.extend(line.breakpoints());
+        for line in &lines {
+            edges.extend(line.breakpoints());
+        }
         edges.push(1.0);
+        edges.sort_by(f64::total_cmp);
+        edges.dedup_by(|a, b| (*a - *b).abs() < 1e-14);
         let mut piece_starts = Vec::with_capacity(edges.len());
         let mut pieces = Vec::with_capacity(edges.len());
         let mut nodes = Vec::new();
@@ -51,14 +63,14 @@ impl InfluenceTable {
             let h = (hi - lo) / intervals as f64;
             worst_step = worst_step.max(h);
             piece_starts.push(lo);
-            pieces.push((h, nodes.len()));
+            pieces.push((h, 1.0 / h, nodes.len(), intervals));
             nodes.extend((0..=intervals).map(|i| {
                 let x = if i == intervals {
                     hi
                 } else {
                     lo + h * i as f64
                 };
-                line.value_and_slope(x)
+                lines.map(|line| line.value_and_slope(x))
             }));
         }
         piece_starts.push(1.0);
@@ -66,44 +78,69 @@ impl InfluenceTable {
             piece_starts,
             pieces,
             nodes,
-            interpolation_error: bound * worst_step.powi(4) / 384.0,
+            interpolation_errors: bounds.map(|bound| bound * worst_step.powi(4) / 384.0),
         }
     }
 
-    /// The coefficient with the load at `x₀/a` (clamped to `[0, 1]`).
-    pub fn eval(&self, x0_over_a: f64) -> f64 {
+    /// Every line with the load at `x₀/a` (clamped to `[0, 1]`).
+    pub fn eval(&self, x0_over_a: f64) -> [f64; N] {
         let x = x0_over_a.clamp(0.0, 1.0);
         let mut piece = 0;
         while piece + 1 < self.pieces.len() && x >= self.piece_starts[piece + 1] {
             piece += 1;
         }
-        let (h, first) = self.pieces[piece];
-        let lo = self.piece_starts[piece];
-        let last_node = if piece + 1 < self.pieces.len() {
-            self.pieces[piece + 1].1 - 1
-        } else {
-            self.nodes.len() - 1
-        };
-        let i = (((x - lo) / h) as usize).min(last_node - first - 1);
-        let t = (x - lo - i as f64 * h) / h;
-        let (y0, s0) = self.nodes[first + i];
-        let (y1, s1) = self.nodes[first + i + 1];
+        let (h, inverse, first, intervals) = self.pieces[piece];
+        let u = (x - self.piece_starts[piece]) * inverse;
+        let i = (u as usize).min(intervals - 1);
+        let t = u - i as f64;
         let t2 = t * t;
         let t3 = t2 * t;
-        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + t) * h * s0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * h * s1
+        let (w0, w1, w2, w3) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            (t3 - 2.0 * t2 + t) * h,
+            -2.0 * t3 + 3.0 * t2,
+            (t3 - t2) * h,
+        );
+        let (a, b) = (&self.nodes[first + i], &self.nodes[first + i + 1]);
+        std::array::from_fn(|k| w0 * a[k].0 + w1 * a[k].1 + w2 * b[k].0 + w3 * b[k].1)
     }
 
-    /// The bound on `|eval - line.eval|`.
-    pub fn interpolation_error(&self) -> f64 {
-        self.interpolation_error
+    /// The bounds on `|eval - line.eval|`, line by line.
+    pub fn interpolation_errors(&self) -> [f64; N] {
+        self.interpolation_errors
     }
 
     /// Grid intervals used, over all pieces.
     pub fn intervals(&self) -> usize {
         self.nodes.len() - self.pieces.len()
+    }
+}
+
+/// One tabulated influence line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InfluenceTable(LinesTable<1>);
+
+impl InfluenceTable {
+    /// Tabulates `line` so that the interpolation error bound is at most
+    /// `tolerance` (absolute, in the coefficient's units), within
+    /// [`MAX_INTERVALS`] intervals in all.
+    pub fn new(line: &InfluenceLine, tolerance: f64) -> Self {
+        Self(LinesTable::new([line], [tolerance]))
+    }
+
+    /// The coefficient with the load at `x₀/a` (clamped to `[0, 1]`).
+    pub fn eval(&self, x0_over_a: f64) -> f64 {
+        self.0.eval(x0_over_a)[0]
+    }
+
+    /// The bound on `|eval - line.eval|`.
+    pub fn interpolation_error(&self) -> f64 {
+        self.0.interpolation_errors()[0]
+    }
+
+    /// Grid intervals used, over all pieces.
+    pub fn intervals(&self) -> usize {
+        self.0.intervals()
     }
 }
 

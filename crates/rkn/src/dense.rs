@@ -79,6 +79,22 @@ impl Step<'_> {
         (q, dq / h)
     }
 
+    /// `q(t)` of every component, for `t` in the step (cheaper than
+    /// [`Self::interpolate`] when the velocities are not needed).
+    pub fn interpolate_position(&self, t: f64, q: &mut [f64]) {
+        let h = self.h();
+        let (w, _) = hermite_basis((t - self.t0) / h);
+        let (w1, w2, w4, w5) = (w[1] * h, w[2] * h * h, w[4] * h, w[5] * h * h);
+        for i in 0..self.q0.len() {
+            q[i] = w[0] * self.q0[i]
+                + w1 * self.v0[i]
+                + w2 * self.a0[i]
+                + w[3] * self.q1[i]
+                + w4 * self.v1[i]
+                + w5 * self.a1[i];
+        }
+    }
+
     /// `q(t)` and `q'(t)` of every component, for `t` in the step.
     pub fn interpolate(&self, t: f64, q: &mut [f64], v: &mut [f64]) {
         let h = self.h();
