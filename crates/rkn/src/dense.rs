@@ -85,8 +85,8 @@ impl Step<'_> {
         let h = self.h();
         let (w, _) = hermite_basis((t - self.t0) / h);
         let (w1, w2, w4, w5) = (w[1] * h, w[2] * h * h, w[4] * h, w[5] * h * h);
-        for i in 0..self.q0.len() {
-            q[i] = w[0] * self.q0[i]
+        for (i, qi) in q.iter_mut().enumerate().take(self.q0.len()) {
+            *qi = w[0] * self.q0[i]
                 + w1 * self.v0[i]
                 + w2 * self.a0[i]
                 + w[3] * self.q1[i]
