@@ -12,12 +12,10 @@
 
 use crate::Error;
 use crate::config::{BridgeModel, Scenario};
-use crate::statics::MAX_SERIES_TERMS;
+use crate::statics::point_statics;
 use plate_modes::modes;
 use quasistatic::asymptotic::beam_strip_sum;
-use quasistatic::{
-    Extreme, LinesTable, Patch, Point, SeriesParams, extreme_of, influence_lines, static_extreme,
-};
+use quasistatic::{Extreme, LinesTable, extreme_of};
 use std::f64::consts::PI;
 
 /// One retained mode, reduced to what the crossing needs.
@@ -177,34 +175,21 @@ pub fn static_lines(scenario: &Scenario) -> Result<Vec<PointStaticLines>, Error>
     let tolerance = scenario.solver.series_tolerance;
     match scenario.model {
         BridgeModel::Plate => {
-            let patch = Patch {
-                lane: scenario.load.lane,
-                half_side: scenario.load.patch,
-            };
-            let points: Vec<Point> = scenario
-                .output
-                .points
-                .iter()
-                .map(|&y| Point { x: 0.5, y })
-                .collect();
-            let params = SeriesParams {
-                tolerance,
-                max_terms: MAX_SERIES_TERMS,
-            };
-            let lines = influence_lines(plate, &patch, &points, &params)?;
+            let (lines, extremes) = point_statics(scenario)?;
             Ok(lines
                 .iter()
-                .map(|l| {
-                    let (dx, mx) = (static_extreme(&l.deflection), static_extreme(&l.moment_x));
-                    PointStaticLines {
-                        y: l.point.y,
-                        lines: StaticLines::Plate(LinesTable::new(
-                            [&l.deflection, &l.moment_x],
-                            [tolerance * dx.value.abs(), tolerance * mx.value.abs()],
-                        )),
-                        deflection_extreme: dx,
-                        moment_extreme: mx,
-                    }
+                .zip(extremes)
+                .map(|(l, e)| PointStaticLines {
+                    y: l.point.y,
+                    lines: StaticLines::Plate(LinesTable::new(
+                        [&l.deflection, &l.moment_x],
+                        [
+                            tolerance * e.deflection.value.abs(),
+                            tolerance * e.moment_x.value.abs(),
+                        ],
+                    )),
+                    deflection_extreme: e.deflection,
+                    moment_extreme: e.moment_x,
                 })
                 .collect())
         }

@@ -67,6 +67,8 @@ pub struct CoupledSystem {
     groups: Vec<(f64, usize, usize)>,
     omega2: f64,
     g: f64,
+    /// The basis term of each state slot (slots are grouped by harmonic).
+    order: Vec<usize>,
 }
 
 impl SecondOrderSystem for CoupledSystem {
@@ -246,6 +248,7 @@ impl Crossing {
             groups,
             omega2: vehicle.omega2,
             g: vehicle.g,
+            order,
         }
     }
 
@@ -258,11 +261,7 @@ impl Crossing {
         record: bool,
     ) -> Result<RunResult, Error> {
         let system = self.system(vehicle);
-        let order = {
-            let mut order: Vec<usize> = (0..self.basis.terms.len()).collect();
-            order.sort_by_key(|&j| self.basis.terms[j].m);
-            order
-        };
+        let order = system.order.clone();
         let n = system.p2.len();
         let dim = n + 1;
         let t_end = self.span / vehicle.speed;
