@@ -38,7 +38,23 @@ pub enum Command {
     /// One crossing of the sprung load: time histories and peak amplifications.
     #[command(long_about = RUN_ABOUT, after_help = EXIT_CODES)]
     Run(RunArgs),
+    /// A regression gate: rerun the cases of a baseline and compare their peaks.
+    #[command(long_about = CHECK_ABOUT, after_help = EXIT_CODES)]
+    Check(CheckArgs),
 }
+
+const CHECK_ABOUT: &str =
+    "A regression gate: rerun the cases of a baseline and compare their peaks.
+
+The baseline is TOML: an optional file-wide `tolerance` (relative drift,
+default 1e-6) and [[case]] tables, each with `config` (a path relative to the
+baseline), optional `set` (a list of \"KEY=VALUE\" overrides) and `tolerance`,
+and the expected values under the names of the run summary:
+[case.interaction_force] max/min/x_at_max/x_at_min, [[case.points]] with y and
+any of afd_max/afm_max/x_at_afd_max/x_at_afm_max/static_delta_d/static_delta_m,
+and contact_lost. It prints case, quantity, expected, got and relative drift,
+and exits 1 if any value drifts beyond its tolerance. --bless rewrites the
+expected values with the values got, keeping the file's layout.";
 
 const RUN_ABOUT: &str = "One crossing of the sprung load: time histories and peak amplifications.
 
@@ -134,6 +150,18 @@ pub struct RunArgs {
     /// "afm_max", "x_at_afd_max", "x_at_afm_max", ...}], "contact_lost", ...}.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `bridgedyn check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The baseline TOML file.
+    #[arg(value_name = "BASELINE.toml")]
+    pub baseline: PathBuf,
+
+    /// Rewrite the expected values with the values computed now.
+    #[arg(long)]
+    pub bless: bool,
 }
 
 /// Options shared by every command that reads a config.

@@ -36,6 +36,10 @@ pub enum Error {
     #[error("time integration: {0}")]
     Integration(rkn::RknError),
 
+    /// `check` found values beyond their tolerance.
+    #[error("{failed} of {total} checked values drifted beyond their tolerance")]
+    Regression { failed: usize, total: usize },
+
     /// A command-line option out of its range.
     #[error("{0}")]
     Usage(String),
@@ -66,6 +70,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Self::Config(_) | Self::Output { .. } | Self::Usage(_) => exit::USAGE,
+            Self::Regression { .. } => exit::REGRESSION,
             Self::Statics(QuasistaticError::NotConverged { .. }) => exit::NUMERICAL,
             Self::Statics(_) => exit::USAGE,
             Self::Integration(rkn::RknError::InvalidInput { .. }) => exit::USAGE,

@@ -24,5 +24,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Modes(args) => commands::modes::run(args, out),
         cli::Command::Statics(args) => commands::statics::run(args, out),
         cli::Command::Run(args) => commands::run::run(args, out),
+        cli::Command::Check(args) => commands::check::run(args, out),
     }
 }

@@ -1,5 +1,6 @@
 //! One module per verb.
 
+pub mod check;
 pub mod modes;
 pub mod run;
 pub mod statics;
