@@ -53,6 +53,13 @@ struct Row {
     tolerance: f64,
 }
 
+impl Row {
+    /// Within tolerance (a NaN drift never is).
+    fn holds(&self) -> bool {
+        self.drift <= self.tolerance
+    }
+}
+
 fn baseline_error(path: &Path, message: String) -> Error {
     Error::Usage(format!("{}: {message}", path.display()))
 }
@@ -100,7 +107,7 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error> {
             case, &summary, &name, tolerance, args.bless, path, &mut rows,
         )?;
     }
-    let failed = rows.iter().filter(|r| !(r.drift <= r.tolerance)).count();
+    let failed = rows.iter().filter(|r| !r.holds()).count();
     write_table(&rows, out).map_err(|source| Error::Output {
         what: "standard output".into(),
         source,
@@ -322,14 +329,14 @@ fn write_table(rows: &[Row], out: &mut impl Write) -> std::io::Result<()> {
         "case", "quantity", "expected", "got", "drift", ""
     )?;
     for r in rows {
-        let verdict = if r.drift <= r.tolerance { "ok" } else { "FAIL" };
+        let verdict = if r.holds() { "ok" } else { "FAIL" };
         writeln!(
             out,
             "{:<24} {:<26} {:>16.10} {:>16.10} {:>10.2e} {:>6}",
             r.case, r.quantity, r.expected, r.got, r.drift, verdict
         )?;
     }
-    let failed = rows.iter().filter(|r| !(r.drift <= r.tolerance)).count();
+    let failed = rows.iter().filter(|r| !r.holds()).count();
     writeln!(
         out,
         "# {} of {} values within tolerance; {failed} regressions",
