@@ -38,10 +38,28 @@ pub enum Command {
     /// One crossing of the sprung load: time histories and peak amplifications.
     #[command(long_about = RUN_ABOUT, after_help = EXIT_CODES)]
     Run(RunArgs),
+    /// Amplification spectra: crossings over grids of config values.
+    #[command(long_about = SWEEP_ABOUT, after_help = EXIT_CODES)]
+    Sweep(SweepArgs),
     /// A regression gate: rerun the cases of a baseline and compare their peaks.
     #[command(long_about = CHECK_ABOUT, after_help = EXIT_CODES)]
     Check(CheckArgs),
 }
+
+const SWEEP_ABOUT: &str = "Amplification spectra: crossings over grids of config values.
+
+Each --grid KEY=SPEC sweeps one config key: SPEC is start:stop:step (stop
+included) or v1,v2,... (TOML values; bare words such as plate,beam are
+strings). Several grids form the Cartesian product, the first outermost.
+Cases run in parallel (--jobs, default: all cores); the output is identical
+for any --jobs. Modes and static tables are computed once per distinct bridge,
+lane, patch and output points.
+
+-o writes a CSV with one row per case and output point: a column per swept key
+(its dotted name), then y, afd_max, afm_max, x_at_afd_max, x_at_afm_max,
+r_max, r_min (R/(Mg)) and contact_lost. --json writes every case's summary;
+--mcap writes a /spectrum channel for Foxglove. A progress bar is drawn on
+stderr when it is a terminal.";
 
 const CHECK_ABOUT: &str =
     "A regression gate: rerun the cases of a baseline and compare their peaks.
@@ -150,6 +168,33 @@ pub struct RunArgs {
     /// "afm_max", "x_at_afd_max", "x_at_afm_max", ...}], "contact_lost", ...}.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `bridgedyn sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// A swept key: KEY=start:stop:step or KEY=v1,v2,... Repeatable.
+    #[arg(long = "grid", value_name = "KEY=SPEC")]
+    pub grids: Vec<String>,
+
+    /// The CSV file to write.
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    pub output: PathBuf,
+
+    /// Also write every case's summary as JSON.
+    #[arg(long, value_name = "OUT.json")]
+    pub json: Option<PathBuf>,
+
+    /// Also write a /spectrum MCAP channel (one message per case).
+    #[arg(long, value_name = "OUT.mcap")]
+    pub mcap: Option<PathBuf>,
+
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 /// `bridgedyn check`.

@@ -15,6 +15,7 @@ mod error;
 pub mod output;
 pub mod statics;
 pub mod summary;
+pub mod sweep;
 
 pub use error::{Error, exit};
 
@@ -24,6 +25,7 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Modes(args) => commands::modes::run(args, out),
         cli::Command::Statics(args) => commands::statics::run(args, out),
         cli::Command::Run(args) => commands::run::run(args, out),
+        cli::Command::Sweep(args) => commands::sweep::run(args, out),
         cli::Command::Check(args) => commands::check::run(args, out),
     }
 }

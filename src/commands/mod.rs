@@ -4,3 +4,4 @@ pub mod check;
 pub mod modes;
 pub mod run;
 pub mod statics;
+pub mod sweep;

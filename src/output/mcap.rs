@@ -165,3 +165,65 @@ fn midspan_message(s: &Sample, ys: &[f64]) -> MidspanMessage {
             .collect(),
     }
 }
+
+const SPECTRUM_SCHEMA: &str = r#"{"type":"object","title":"bridgedyn.Spectrum","properties":{"case":{"type":"integer","description":"case index, also the log time in ns"},"grid":{"type":"object","description":"swept keys, dots as underscores, numbers where numeric"},"r_max":{"type":"number","description":"largest R/(Mg)"},"r_min":{"type":"number","description":"smallest R/(Mg)"},"contact_lost":{"type":"boolean"},"points":{"type":"array","items":{"type":"object","properties":{"y":{"type":"number"},"afd_max":{"type":"number"},"afm_max":{"type":"number"},"x_at_afd_max":{"type":"number"},"x_at_afm_max":{"type":"number"}}}}}}"#;
+
+/// Writes one `/spectrum` message per case: Foxglove plots
+/// `/spectrum.points[2].afm_max` against `/spectrum.grid.load_speed_parameter`.
+pub fn write_spectrum_mcap<W: Write + Seek>(
+    w: W,
+    keys: &[String],
+    values: &[Vec<String>],
+    summaries: &[crate::summary::Summary],
+) -> std::io::Result<()> {
+    let options = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_threads(0)
+        .profile("");
+    let mut writer = options.create(w).map_err(io)?;
+    let schema = writer
+        .add_schema(
+            "bridgedyn.Spectrum",
+            "jsonschema",
+            SPECTRUM_SCHEMA.as_bytes(),
+        )
+        .map_err(io)?;
+    let channel = writer
+        .add_channel(schema, "/spectrum", "json", &BTreeMap::new())
+        .map_err(io)?;
+    for (case, (vals, s)) in values.iter().zip(summaries).enumerate() {
+        let grid: serde_json::Map<String, serde_json::Value> = keys
+            .iter()
+            .zip(vals)
+            .map(|(k, v)| {
+                let value = v.parse::<f64>().map_or_else(
+                    |_| serde_json::Value::from(v.trim_matches('"')),
+                    serde_json::Value::from,
+                );
+                (k.replace('.', "_"), value)
+            })
+            .collect();
+        let message = serde_json::json!({
+            "case": case,
+            "grid": grid,
+            "r_max": s.interaction_force.max,
+            "r_min": s.interaction_force.min,
+            "contact_lost": s.contact_lost,
+            "points": s.points.iter().map(|p| serde_json::json!({
+                "y": p.y, "afd_max": p.afd_max, "afm_max": p.afm_max,
+                "x_at_afd_max": p.x_at_afd_max, "x_at_afm_max": p.x_at_afm_max,
+            })).collect::<Vec<_>>(),
+        });
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: case as u32 + 1,
+            log_time: case as u64,
+            publish_time: case as u64,
+        };
+        writer
+            .write_to_known_channel(&header, &json(&message))
+            .map_err(io)?;
+    }
+    writer.finish().map_err(io)?;
+    Ok(())
+}

@@ -1,0 +1,145 @@
+//! `bridgedyn sweep`: amplification spectra over grids of config values, to
+//! CSV (one row per case and output point), JSON and an MCAP `/spectrum`.
+
+use crate::Error;
+use crate::cli::SweepArgs;
+use crate::config::display_number;
+use crate::output::mcap::write_spectrum_mcap;
+use crate::output::write_atomically;
+use crate::summary::Summary;
+use crate::sweep::{Grid, cases, parse_grid, run_cases};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::io::Write;
+
+#[derive(Serialize)]
+struct SweepJson<'a> {
+    grid: Vec<&'a str>,
+    cases: Vec<CaseJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct CaseJson<'a> {
+    values: &'a [String],
+    summary: &'a Summary,
+}
+
+/// Runs `bridgedyn sweep`.
+pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
+    if args.grids.is_empty() {
+        return Err(Error::Usage("give at least one --grid KEY=SPEC".into()));
+    }
+    let grids: Vec<Grid> = args
+        .grids
+        .iter()
+        .map(|g| parse_grid(g))
+        .collect::<Result<_, _>>()?;
+    let path = &args.config.config;
+    let origin = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|source| crate::config::ConfigError::Read {
+            path: origin.clone(),
+            source,
+        })?;
+    let all = cases(&text, &origin, &args.config.overrides, &grids)?;
+    let jobs = match args.jobs {
+        Some(0) => return Err(Error::Usage("--jobs 0: must be at least 1".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, usize::from),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::Usage(format!("--jobs {jobs}: {e}")))?;
+    // Drawn on stderr only when it is a terminal.
+    let bar = ProgressBar::new(all.len() as u64);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {elapsed} (eta {eta})")
+    {
+        bar.set_style(style);
+    }
+    let summaries = pool.install(|| run_cases(&all, &|| bar.inc(1)))?;
+    bar.finish_and_clear();
+    let keys: Vec<String> = grids.iter().map(|g| g.key.clone()).collect();
+    let values: Vec<Vec<String>> = all.iter().map(|c| c.values.clone()).collect();
+    write_atomically(&args.output, |w| write_csv(&keys, &values, &summaries, w))?;
+    if let Some(json_path) = &args.json {
+        let doc = SweepJson {
+            grid: keys.iter().map(String::as_str).collect(),
+            cases: values
+                .iter()
+                .zip(&summaries)
+                .map(|(v, s)| CaseJson {
+                    values: v,
+                    summary: s,
+                })
+                .collect(),
+        };
+        let text = serde_json::to_string_pretty(&doc).expect("sweep serialises");
+        write_atomically(json_path, |w| writeln!(w, "{text}"))?;
+    }
+    if let Some(mcap_path) = &args.mcap {
+        write_atomically(mcap_path, |w| {
+            write_spectrum_mcap(w, &keys, &values, &summaries)
+        })?;
+    }
+    let lost = summaries.iter().filter(|s| s.contact_lost).count();
+    if lost > 0 {
+        eprintln!(
+            "warning: in {lost} of {} cases the interaction force becomes negative (contact_lost = true in the CSV)",
+            summaries.len()
+        );
+    }
+    writeln!(
+        out,
+        "{} cases, {} rows written to {}",
+        summaries.len(),
+        summaries.iter().map(|s| s.points.len()).sum::<usize>(),
+        args.output.display()
+    )
+    .map_err(|source| Error::Output {
+        what: "standard output".into(),
+        source,
+    })
+}
+
+/// One row per case and output point; swept keys first, by their dotted names.
+fn write_csv(
+    keys: &[String],
+    values: &[Vec<String>],
+    summaries: &[Summary],
+    w: &mut impl Write,
+) -> std::io::Result<()> {
+    let field = |v: &str| {
+        if v.contains([',', '"', '\n']) {
+            format!("\"{}\"", v.replace('"', "\"\""))
+        } else {
+            v.trim_matches('"').to_string()
+        }
+    };
+    let header: Vec<String> = keys.iter().map(|k| field(k)).collect();
+    writeln!(
+        w,
+        "{},y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost",
+        header.join(",")
+    )?;
+    for (vals, s) in values.iter().zip(summaries) {
+        let prefix: Vec<String> = vals.iter().map(|v| field(v)).collect();
+        for p in &s.points {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{}",
+                prefix.join(","),
+                display_number(p.y),
+                display_number(p.afd_max),
+                display_number(p.afm_max),
+                display_number(p.x_at_afd_max),
+                display_number(p.x_at_afm_max),
+                display_number(s.interaction_force.max),
+                display_number(s.interaction_force.min),
+                s.contact_lost
+            )?;
+        }
+    }
+    Ok(())
+}

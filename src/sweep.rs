@@ -1,0 +1,196 @@
+//! Parameter studies: grids of config values, their Cartesian product, and
+//! the crossings of every case with the set-up shared per bridge.
+//!
+//! A grid is `KEY=start:stop:step` (stop included, within rounding) or
+//! `KEY=v1,v2,...` (TOML values; bare words are strings). Several grids form
+//! the Cartesian product, the first grid outermost. Cases run in parallel with
+//! rayon and are collected in case order, so the output does not depend on
+//! the number of threads. Modes and static tables are built once per distinct
+//! bridge, model, lane, patch, output points and mode set.
+
+use crate::Error;
+use crate::config::{self, Scenario};
+use crate::crossing::Crossing;
+use crate::summary::Summary;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// The largest number of cases a study may have.
+pub const MAX_CASES: usize = 1_000_000;
+
+/// One swept key and its values, as the TOML text given to `--set`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Dotted config key.
+    pub key: String,
+    /// Values, as TOML value text.
+    pub values: Vec<String>,
+}
+
+fn decimals(text: &str) -> usize {
+    let mantissa = text.split(['e', 'E']).next().unwrap_or("");
+    mantissa.split_once('.').map_or(0, |(_, f)| f.len())
+}
+
+/// Parses `KEY=start:stop:step` or `KEY=v1,v2,...`.
+pub fn parse_grid(spec: &str) -> Result<Grid, Error> {
+    let fail = |why: String| Error::Usage(format!("--grid {spec}: {why}"));
+    let (key, values) = spec
+        .split_once('=')
+        .ok_or_else(|| fail("expected KEY=start:stop:step or KEY=v1,v2,...".into()))?;
+    let key = key.trim().to_string();
+    if key.is_empty() || key.split('.').any(|p| p.trim().is_empty()) {
+        return Err(fail(format!("`{key}` is not a dotted key path")));
+    }
+    let values = values.trim();
+    let list: Vec<String> =
+        if values.split(':').count() == 3 && !values.starts_with('[') && !values.starts_with('"') {
+            let parts: Vec<&str> = values.split(':').map(str::trim).collect();
+            let number = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
+            let (Some(start), Some(stop), Some(step)) =
+                (number(parts[0]), number(parts[1]), number(parts[2]))
+            else {
+                return Err(fail("start, stop and step must be finite numbers".into()));
+            };
+            if !(step > 0.0) || stop < start {
+                return Err(fail("the step must be positive and stop >= start".into()));
+            }
+            let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
+            if count > MAX_CASES {
+                return Err(fail(format!("{count} values; at most {MAX_CASES}")));
+            }
+            let places = decimals(parts[0]).max(decimals(parts[2]));
+            (0..count)
+                .map(|i| format!("{:.*}", places, start + step * i as f64))
+                .collect()
+        } else {
+            values.split(',').map(|v| v.trim().to_string()).collect()
+        };
+    if list.iter().any(String::is_empty) {
+        return Err(fail("empty value".into()));
+    }
+    Ok(Grid { key, values: list })
+}
+
+/// One case of a study: its grid values (in grid order) and its scenario.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// The value of each grid, as given.
+    pub values: Vec<String>,
+    /// The validated scenario.
+    pub scenario: Scenario,
+}
+
+/// The Cartesian product of `grids` over the config text, first grid
+/// outermost.
+pub fn cases(
+    text: &str,
+    origin: &str,
+    overrides: &[String],
+    grids: &[Grid],
+) -> Result<Vec<Case>, Error> {
+    let total = grids
+        .iter()
+        .try_fold(1usize, |n, g| n.checked_mul(g.values.len()))
+        .unwrap_or(usize::MAX);
+    if total > MAX_CASES {
+        return Err(Error::Usage(format!(
+            "the grids make {total} cases; at most {MAX_CASES}"
+        )));
+    }
+    let mut out = Vec::with_capacity(total);
+    let mut index = vec![0usize; grids.len()];
+    for _ in 0..total {
+        let values: Vec<String> = grids
+            .iter()
+            .zip(&index)
+            .map(|(g, &i)| g.values[i].clone())
+            .collect();
+        let mut all = overrides.to_vec();
+        all.extend(
+            grids
+                .iter()
+                .zip(&values)
+                .map(|(g, v)| format!("{}={v}", g.key)),
+        );
+        let scenario = config::parse(text, origin, &all).map_err(|e| {
+            let case: Vec<String> = grids
+                .iter()
+                .zip(&values)
+                .map(|(g, v)| format!("{}={v}", g.key))
+                .collect();
+            Error::Usage(format!("case {}: {e}", case.join(", ")))
+        })?;
+        out.push(Case { values, scenario });
+        for k in (0..grids.len()).rev() {
+            index[k] += 1;
+            if index[k] < grids[k].values.len() {
+                break;
+            }
+            index[k] = 0;
+        }
+    }
+    Ok(out)
+}
+
+/// What determines the shared set-up of a case.
+fn setup_key(s: &Scenario) -> String {
+    format!(
+        "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}|{:?}",
+        s.plate,
+        s.model,
+        s.load.lane,
+        s.load.patch,
+        s.output.points,
+        s.solver.harmonics,
+        s.solver.modes_per_harmonic,
+        s.solver.series_tolerance
+    )
+}
+
+/// Runs every case, in parallel on the current rayon pool, calling `tick`
+/// after each; results come back in case order.
+pub fn run_cases(cases: &[Case], tick: &(dyn Fn() + Sync)) -> Result<Vec<Summary>, Error> {
+    let mut keys: Vec<String> = Vec::new();
+    let mut slot_of: HashMap<String, usize> = HashMap::new();
+    let slots: Vec<usize> = cases
+        .iter()
+        .map(|c| {
+            let key = setup_key(&c.scenario);
+            *slot_of.entry(key.clone()).or_insert_with(|| {
+                keys.push(key);
+                keys.len() - 1
+            })
+        })
+        .collect();
+    // The first case of each distinct set-up builds it.
+    let firsts: Vec<usize> = (0..keys.len())
+        .map(|k| {
+            slots
+                .iter()
+                .position(|&s| s == k)
+                .expect("every slot has a case")
+        })
+        .collect();
+    let crossings: Vec<Arc<Crossing>> = firsts
+        .par_iter()
+        .map(|&i| Crossing::new(&cases[i].scenario).map(Arc::new))
+        .collect::<Result<_, _>>()?;
+    cases
+        .par_iter()
+        .zip(slots.par_iter())
+        .map(|(case, &slot)| {
+            let crossing = &crossings[slot];
+            let s = &case.scenario;
+            let vehicle = s
+                .load
+                .vehicle
+                .ok_or_else(|| Error::Usage("[load] has no vehicle: a sweep needs one".into()))?;
+            let sprung = crossing.sprung_mass(&vehicle, s.load.g);
+            let result = crossing.run(&sprung, s.solver.integration, false)?;
+            tick();
+            Ok(Summary::new(crossing, &result))
+        })
+        .collect()
+}

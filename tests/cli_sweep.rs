@@ -1,0 +1,151 @@
+//! `bridgedyn sweep`: rows equal single runs, output independent of --jobs,
+//! grids, errors, and the /spectrum MCAP.
+
+mod common;
+
+use common::{bridgedyn, scratch_dir};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn scratch(name: &str) -> PathBuf {
+    scratch_dir("cli_sweep").join(name)
+}
+
+fn sweep(args: &[&str], csv: &std::path::Path) -> String {
+    let out = bridgedyn()
+        .args(["sweep", "configs/paper/fig11.toml"])
+        .args(args)
+        .args(["-o", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::read_to_string(csv).unwrap()
+}
+
+/// Each row equals the crossing run on its own: sharing the set-up across
+/// cases changes nothing.
+#[test]
+fn rows_equal_single_runs() {
+    let csv = sweep(
+        &[
+            "--grid",
+            "load.speed_parameter=0.1,0.174",
+            "--grid",
+            "load.lane=0,0.45",
+            "--jobs",
+            "2",
+        ],
+        &scratch("rows.csv"),
+    );
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "load.speed_parameter,load.lane,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost"
+        )
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4 * 3);
+    for case in rows.chunks(3) {
+        let (alpha, lane) = (case[0][0], case[0][1]);
+        let out = bridgedyn()
+            .args(["run", "configs/paper/fig11.toml", "--json", "--set"])
+            .arg(format!("load.speed_parameter={alpha}"))
+            .arg("--set")
+            .arg(format!("load.lane={lane}"))
+            .output()
+            .unwrap();
+        let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+        for (row, point) in case.iter().zip(summary["points"].as_array().unwrap()) {
+            let number = |s: &str| s.parse::<f64>().unwrap();
+            assert_eq!(number(row[2]), point["y"].as_f64().unwrap());
+            assert_eq!(number(row[3]), point["afd_max"].as_f64().unwrap());
+            assert_eq!(number(row[4]), point["afm_max"].as_f64().unwrap());
+            assert_eq!(
+                number(row[7]),
+                summary["interaction_force"]["max"].as_f64().unwrap()
+            );
+            assert_eq!(row[9], summary["contact_lost"].to_string());
+        }
+    }
+}
+
+#[test]
+fn output_is_identical_for_any_jobs() {
+    let mut outputs = Vec::new();
+    for jobs in ["1", "2", "3"] {
+        let (csv, json, mcap) = (
+            scratch(&format!("j{jobs}.csv")),
+            scratch(&format!("j{jobs}.json")),
+            scratch(&format!("j{jobs}.mcap")),
+        );
+        sweep(
+            &[
+                "--grid",
+                "load.speed_parameter=0.06:0.2:0.01",
+                "--grid",
+                "bridge.model=plate,beam",
+                "--jobs",
+                jobs,
+                "--json",
+                json.to_str().unwrap(),
+                "--mcap",
+                mcap.to_str().unwrap(),
+            ],
+            &csv,
+        );
+        outputs.push([
+            std::fs::read(&csv).unwrap(),
+            std::fs::read(&json).unwrap(),
+            std::fs::read(&mcap).unwrap(),
+        ]);
+    }
+    assert!(outputs.windows(2).all(|w| w[0] == w[1]));
+}
+
+/// `start:stop:step` includes the stop: 0.06 to 0.20 by 0.001 is 141 speeds.
+#[test]
+fn ranges_include_their_stop() {
+    let csv = sweep(
+        &[
+            "--grid",
+            "load.speed_parameter=0.06:0.20:0.001",
+            "--set",
+            "output.points=[0.45]",
+        ],
+        &scratch("range.csv"),
+    );
+    let speeds: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(speeds.len(), 141);
+    assert_eq!((speeds[0], speeds[140]), ("0.060", "0.200"));
+}
+
+#[test]
+fn bad_grids_are_named() {
+    for (grid, needle) in [
+        ("load.speed_parameter=0.2:0.1:0.01", "stop >= start"),
+        ("load.speed_parameter", "expected KEY=start:stop:step"),
+        ("load.spam=1,2", "load.spam=1"),
+        ("load.speed_parameter=-1,0.1", "load.speed_parameter = -1"),
+    ] {
+        let out = bridgedyn()
+            .args(["sweep", "configs/paper/fig11.toml", "--grid", grid, "-o"])
+            .arg(scratch("bad.csv"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{grid}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(
+            err.contains(needle) && !err.contains("panicked"),
+            "{grid}: {err}"
+        );
+    }
+}
