@@ -73,6 +73,13 @@ struct RawConfig {
     load: Option<RawLoad>,
     output: Option<RawOutput>,
     solver: Option<RawSolver>,
+    sweep: Option<RawSweep>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    grid: Option<Vec<String>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -223,6 +230,9 @@ pub struct Scenario {
     pub model: BridgeModel,
     /// The configuration after the overrides, as TOML, for the record.
     pub resolved: String,
+    /// `sweep.grid`: the grids `bridgedyn sweep` uses when none is given on
+    /// the command line (`KEY=SPEC` strings, as `--grid`).
+    pub sweep_grids: Vec<String>,
     /// `[load]`.
     pub load: LoadConfig,
     /// `[output]`.
@@ -244,23 +254,56 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ConfigError> 
 /// Parses config text (named `origin` in messages), applies the overrides and
 /// validates.
 pub fn parse(text: &str, origin: &str, overrides: &[String]) -> Result<Scenario, ConfigError> {
-    let at = |e: toml::de::Error| located(text, origin, &e);
-    // The file alone first, so that its errors carry a line and column.
-    let mut table: toml::Table = toml::from_str(text).map_err(at)?;
-    let mut raw: RawConfig = toml::from_str(text).map_err(at)?;
-    for assignment in overrides {
-        apply_override(&mut table, assignment)?;
-        raw = table
-            .clone()
-            .try_into()
-            .map_err(|e: toml::de::Error| ConfigError::Override {
-                assignment: assignment.clone(),
-                message: friendly(e.message()),
-            })?;
+    ParsedConfig::new(text, origin)?.scenario(overrides)
+}
+
+/// A config file parsed once, from which scenarios with different overrides
+/// are made cheaply (a parameter study makes thousands).
+#[derive(Debug, Clone)]
+pub struct ParsedConfig {
+    table: toml::Table,
+}
+
+impl ParsedConfig {
+    /// Parses `text` (named `origin` in messages): syntax, unknown keys and
+    /// types are checked here, with line and column.
+    pub fn new(text: &str, origin: &str) -> Result<Self, ConfigError> {
+        let at = |e: toml::de::Error| located(text, origin, &e);
+        let table: toml::Table = toml::from_str(text).map_err(at)?;
+        let _: RawConfig = toml::from_str(text).map_err(at)?;
+        Ok(Self { table })
     }
-    let mut scenario = validate(raw)?;
-    scenario.resolved = toml::to_string(&table).unwrap_or_default();
-    Ok(scenario)
+
+    /// The validated scenario after the overrides, applied in order.
+    pub fn scenario(&self, overrides: &[String]) -> Result<Scenario, ConfigError> {
+        let mut table = self.table.clone();
+        for assignment in overrides {
+            apply_override(&mut table, assignment)?;
+        }
+        let raw: RawConfig = match table.clone().try_into() {
+            Ok(raw) => raw,
+            // Find the override to blame by applying them one at a time.
+            Err(e) => {
+                let mut partial = self.table.clone();
+                for assignment in overrides {
+                    apply_override(&mut partial, assignment)?;
+                    if let Err(e) = partial.clone().try_into::<RawConfig>() {
+                        return Err(ConfigError::Override {
+                            assignment: assignment.clone(),
+                            message: friendly(e.message()),
+                        });
+                    }
+                }
+                return Err(ConfigError::Override {
+                    assignment: overrides.join(" "),
+                    message: friendly(e.message()),
+                });
+            }
+        };
+        let mut scenario = validate(raw)?;
+        scenario.resolved = toml::to_string(&table).unwrap_or_default();
+        Ok(scenario)
+    }
 }
 
 /// `origin:line:column: message` for a TOML error.
@@ -301,6 +344,7 @@ fn friendly(message: &str) -> String {
         .replace("expected struct RawLoad", "expected the table [load]")
         .replace("expected struct RawOutput", "expected the table [output]")
         .replace("expected struct RawSolver", "expected the table [solver]")
+        .replace("expected struct RawSweep", "expected the table [sweep]")
         .replace("expected struct RawConfig", "expected a table")
 }
 
@@ -594,6 +638,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         plate,
         model,
         resolved: String::new(),
+        sweep_grids: raw.sweep.and_then(|s| s.grid).unwrap_or_default(),
         load,
         output,
         solver: SolverConfig {

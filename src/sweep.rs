@@ -53,7 +53,7 @@ pub fn parse_grid(spec: &str) -> Result<Grid, Error> {
             else {
                 return Err(fail("start, stop and step must be finite numbers".into()));
             };
-            if !(step > 0.0) || stop < start {
+            if step <= 0.0 || stop < start {
                 return Err(fail("the step must be positive and stop >= start".into()));
             }
             let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
@@ -99,30 +99,17 @@ pub fn cases(
             "the grids make {total} cases; at most {MAX_CASES}"
         )));
     }
-    let mut out = Vec::with_capacity(total);
+    // The grid values of every case, in order; then the configs, in parallel.
+    let mut combinations = Vec::with_capacity(total);
     let mut index = vec![0usize; grids.len()];
     for _ in 0..total {
-        let values: Vec<String> = grids
-            .iter()
-            .zip(&index)
-            .map(|(g, &i)| g.values[i].clone())
-            .collect();
-        let mut all = overrides.to_vec();
-        all.extend(
+        combinations.push(
             grids
                 .iter()
-                .zip(&values)
-                .map(|(g, v)| format!("{}={v}", g.key)),
+                .zip(&index)
+                .map(|(g, &i)| g.values[i].clone())
+                .collect::<Vec<String>>(),
         );
-        let scenario = config::parse(text, origin, &all).map_err(|e| {
-            let case: Vec<String> = grids
-                .iter()
-                .zip(&values)
-                .map(|(g, v)| format!("{}={v}", g.key))
-                .collect();
-            Error::Usage(format!("case {}: {e}", case.join(", ")))
-        })?;
-        out.push(Case { values, scenario });
         for k in (0..grids.len()).rev() {
             index[k] += 1;
             if index[k] < grids[k].values.len() {
@@ -131,7 +118,23 @@ pub fn cases(
             index[k] = 0;
         }
     }
-    Ok(out)
+    let parsed = config::ParsedConfig::new(text, origin)?;
+    combinations
+        .into_par_iter()
+        .map(|values| {
+            let assignments: Vec<String> = grids
+                .iter()
+                .zip(&values)
+                .map(|(g, v)| format!("{}={v}", g.key))
+                .collect();
+            let mut all = overrides.to_vec();
+            all.extend(assignments.iter().cloned());
+            let scenario = parsed
+                .scenario(&all)
+                .map_err(|e| Error::Usage(format!("case {}: {e}", assignments.join(", "))))?;
+            Ok(Case { values, scenario })
+        })
+        .collect()
 }
 
 /// What determines the shared set-up of a case.

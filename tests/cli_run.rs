@@ -241,7 +241,10 @@ fn paper_history_configs_run() {
     for entry in std::fs::read_dir(folder).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_string_lossy().to_string();
-        if !name.starts_with("fig1") || !name.ends_with(".toml") {
+        let history = [
+            "fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "fig16",
+        ];
+        if !history.iter().any(|h| name == format!("{h}.toml")) {
             continue;
         }
         let out = bridgedyn()

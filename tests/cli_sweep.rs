@@ -149,3 +149,36 @@ fn bad_grids_are_named() {
         );
     }
 }
+
+/// Every spectrum config of `configs/paper` sweeps its own `[sweep]` grids.
+#[test]
+fn paper_spectrum_configs_sweep() {
+    let expected = [
+        ("fig02", 71 * 3),
+        ("fig06", 284 * 2),
+        ("fig08", 114 * 3),
+        ("fig17", 21),
+    ];
+    for (name, rows) in expected {
+        let csv = scratch(&format!("{name}.csv"));
+        let out = bridgedyn()
+            .args([
+                "sweep",
+                &format!("configs/paper/{name}.toml"),
+                "-o",
+                csv.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(
+            std::fs::read_to_string(&csv).unwrap().lines().count(),
+            rows + 1,
+            "{name}"
+        );
+    }
+}

@@ -26,14 +26,6 @@ struct CaseJson<'a> {
 
 /// Runs `bridgedyn sweep`.
 pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
-    if args.grids.is_empty() {
-        return Err(Error::Usage("give at least one --grid KEY=SPEC".into()));
-    }
-    let grids: Vec<Grid> = args
-        .grids
-        .iter()
-        .map(|g| parse_grid(g))
-        .collect::<Result<_, _>>()?;
     let path = &args.config.config;
     let origin = path.display().to_string();
     let text =
@@ -41,6 +33,21 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
             path: origin.clone(),
             source,
         })?;
+    // Grids from the command line, or else from the config's [sweep] table.
+    let specs = if args.grids.is_empty() {
+        crate::config::parse(&text, &origin, &args.config.overrides)?.sweep_grids
+    } else {
+        args.grids.clone()
+    };
+    if specs.is_empty() {
+        return Err(Error::Usage(
+            "give at least one --grid KEY=SPEC (or sweep.grid in the config)".into(),
+        ));
+    }
+    let grids: Vec<Grid> = specs
+        .iter()
+        .map(|g| parse_grid(g))
+        .collect::<Result<_, _>>()?;
     let all = cases(&text, &origin, &args.config.overrides, &grids)?;
     let jobs = match args.jobs {
         Some(0) => return Err(Error::Usage("--jobs 0: must be at least 1".into())),
