@@ -273,3 +273,36 @@ fn paper_history_configs_run() {
     }
     assert_eq!(seen, 7, "Figs. 10-16");
 }
+
+/// An output that cannot be written is a usage error naming the path, and an
+/// existing file is not replaced by a failed run.
+#[test]
+fn unwritable_outputs_fail_cleanly() {
+    let missing = scratch("no-such-folder").join("run.mcap");
+    let out = bridgedyn()
+        .args(["run", "configs/paper/fig11.toml", "-o"])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("cannot write") && err.contains("run.mcap") && !missing.exists(),
+        "{err}"
+    );
+    let existing = scratch("keep.json");
+    std::fs::write(&existing, "previous").unwrap();
+    let out = bridgedyn()
+        .args([
+            "run",
+            "configs/paper/fig11.toml",
+            "--set",
+            "load.mass_ratio=-1",
+            "--summary",
+        ])
+        .arg(&existing)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&existing).unwrap(), "previous");
+}
