@@ -508,13 +508,18 @@ impl Crossing {
         })
     }
 
-    /// A displacement scale for absolute tolerances: the static deflection of
-    /// the first mode under the weight.
+    /// A displacement scale for absolute tolerances: the largest static modal
+    /// deflection under the weight.
     fn static_scale(&self, vehicle: &SprungMass) -> f64 {
-        let first = &self.basis.terms[0];
-        (vehicle.mass * vehicle.g / self.rho_ab * first.load_over_norm.abs()
-            / (first.omega * first.omega))
-            .max(f64::MIN_POSITIVE)
+        // The largest modal static deflection: a mode the lane does not load
+        // (an antisymmetric one under a central lane) must not set the scale.
+        let largest = self
+            .basis
+            .terms
+            .iter()
+            .map(|t| t.load_over_norm.abs() / (t.omega * t.omega))
+            .fold(0.0, f64::max);
+        (vehicle.mass * vehicle.g / self.rho_ab * largest).max(f64::MIN_POSITIVE)
     }
 
     /// `"plate"` or `"beam"`.
