@@ -33,6 +33,28 @@ fn decimals(text: &str) -> usize {
     mantissa.split_once('.').map_or(0, |(_, f)| f.len())
 }
 
+/// Splits `v1,v2,...` on the commas outside brackets and quotes, so that list
+/// values such as `[0.0, 0.45]` stay whole.
+fn split_top_level(text: &str) -> Vec<String> {
+    let (mut out, mut current, mut depth, mut quoted) = (Vec::new(), String::new(), 0i32, false);
+    for c in text.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                out.push(current.trim().to_string());
+                current.clear();
+                continue;
+            }
+            _ => {}
+        }
+        current.push(c);
+    }
+    out.push(current.trim().to_string());
+    out
+}
+
 /// Parses `KEY=start:stop:step` or `KEY=v1,v2,...`.
 pub fn parse_grid(spec: &str) -> Result<Grid, Error> {
     let fail = |why: String| Error::Usage(format!("--grid {spec}: {why}"));
@@ -65,7 +87,7 @@ pub fn parse_grid(spec: &str) -> Result<Grid, Error> {
                 .map(|i| format!("{:.*}", places, start + step * i as f64))
                 .collect()
         } else {
-            values.split(',').map(|v| v.trim().to_string()).collect()
+            split_top_level(values)
         };
     if list.iter().any(String::is_empty) {
         return Err(fail("empty value".into()));

@@ -182,3 +182,18 @@ fn paper_spectrum_configs_sweep() {
         );
     }
 }
+
+/// List values stay whole: `output.points=[0.0, 0.45],[0.2]` is two cases.
+#[test]
+fn list_values_are_not_split() {
+    let csv = sweep(
+        &["--grid", "output.points=[0.0, 0.45],[0.2]"],
+        &scratch("lists.csv"),
+    );
+    let ys: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').nth(7).unwrap())
+        .collect();
+    assert_eq!(ys, ["0", "0.45", "0.2"]);
+}
