@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bridgedyn, scratch_dir};
+use common::{bridgedyn, json_doc, scratch_dir};
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::Command;
@@ -95,18 +95,8 @@ fn identical_input_gives_identical_bytes() {
 }
 
 fn summary_json(args: &[&str]) -> Value {
-    let out = bridgedyn()
-        .args(["run", "configs/beam-and-slab.toml"])
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let all = [&["configs/beam-and-slab.toml"], args].concat();
+    json_doc("run", &all)
 }
 
 /// The physical form of the same vehicle gives the same crossing: M = δ2 ρab,

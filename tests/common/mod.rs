@@ -13,8 +13,8 @@ pub fn bridgedyn() -> Command {
 }
 
 /// Runs `bridgedyn VERB ARGS... --json`, asserts success, and returns the
-/// array under `key`.
-pub fn json_array(verb: &str, args: &[&str], key: &str) -> Vec<Value> {
+/// parsed document.
+pub fn json_doc(verb: &str, args: &[&str]) -> Value {
     let out = bridgedyn()
         .arg(verb)
         .args(args)
@@ -26,8 +26,12 @@ pub fn json_array(verb: &str, args: &[&str], key: &str) -> Vec<Value> {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
-    doc[key].as_array().unwrap().clone()
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The array under `key` of [`json_doc`].
+pub fn json_array(verb: &str, args: &[&str], key: &str) -> Vec<Value> {
+    json_doc(verb, args)[key].as_array().unwrap().clone()
 }
 
 /// A scratch folder for one test file's outputs.
