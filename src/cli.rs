@@ -44,7 +44,38 @@ pub enum Command {
     /// A regression gate: rerun the cases of a baseline and compare their peaks.
     #[command(long_about = CHECK_ABOUT, after_help = EXIT_CODES)]
     Check(CheckArgs),
+    /// Figures as SVG (and PNG): spectra, history curves, transverse distributions.
+    #[command(long_about = PLOT_ABOUT, after_help = EXIT_CODES)]
+    Plot(PlotArgs),
 }
+
+const PLOT_ABOUT: &str =
+    "Figures as SVG (and PNG): spectra, history curves, transverse distributions.
+
+Each INPUT is one of:
+  OUT.csv   a `sweep` CSV: AFD max and AFM max against the swept key (the
+            innermost numeric one that varies, or --x), one line per output
+            point and per value of every other varying key, as in Figs. 2-9.
+            When bridge.model varies, the beam line is dashed in the colour
+            of its plate line (Figs. 6-7). When only the points vary, against
+            y/b: the transverse distribution of Figs. 17-18.
+  OUT.mcap  a `run` MCAP: R/(Mg) against the load position x/a on one panel,
+            AFM (solid) and AFD (dashed) at each output point on another, as
+            in Figs. 10-16.
+  CASE.toml a config, computed now: a sweep over its sweep.grid if it has
+            one, else one crossing; --set applies to it.
+
+The title is --title, or the config's `title` (also kept in a run's MCAP), or
+the file name. Axes are labelled with the quantity; the line AF = 1 (or
+R/(Mg) = 1) is drawn in grey. Text uses the generic sans-serif font, so the
+SVG opens in any browser; --png also writes a PNG (1920 px wide, DejaVu Sans
+built in) beside each SVG. Hovering a line in a browser shows its label and
+extremes.
+
+With one INPUT, -o is the SVG file (or a folder to write INPUT-stem.svg in);
+with several, -o is a folder, created if missing, and each figure is named
+after its input: `bridgedyn plot configs/paper/*.toml -o docs/figures`
+renders the paper's figure set. Nothing is written unless every input plots.";
 
 const SWEEP_ABOUT: &str = "Amplification spectra: crossings over grids of config values.
 
@@ -207,6 +238,41 @@ pub struct CheckArgs {
     /// Rewrite the expected values with the values computed now.
     #[arg(long)]
     pub bless: bool,
+}
+
+/// `bridgedyn plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// What to plot: sweep CSVs, run MCAPs or configs (.toml).
+    #[arg(value_name = "INPUT", required = true)]
+    pub inputs: Vec<PathBuf>,
+
+    /// The SVG file to write, or a folder for one figure per input.
+    #[arg(short = 'o', long = "output", value_name = "OUT.svg|DIR")]
+    pub output: PathBuf,
+
+    /// Also write a PNG beside each SVG (same name, .png).
+    #[arg(long)]
+    pub png: bool,
+
+    /// For sweep CSVs: the column on the horizontal axis, a swept key (e.g.
+    /// load.frequency_ratio) or y. Default: the innermost numeric swept key
+    /// that varies, else y.
+    #[arg(long = "x", value_name = "KEY")]
+    pub x_key: Option<String>,
+
+    /// The figure's title (one INPUT only). Default: the config's `title`,
+    /// else the file name.
+    #[arg(long, value_name = "TEXT")]
+    pub title: Option<String>,
+
+    /// For config inputs: override a key, as in `run --set`. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+
+    /// Worker threads for config inputs that sweep (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 /// Options shared by every command that reads a config.

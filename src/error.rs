@@ -57,6 +57,10 @@ pub enum Error {
         tolerance: f64,
     },
 
+    /// An input of `plot` cannot be plotted.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+
     /// Writing the output failed.
     #[error("cannot write {what}: {source}")]
     Output {
@@ -69,7 +73,7 @@ impl Error {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) | Self::Output { .. } | Self::Usage(_) => exit::USAGE,
+            Self::Config(_) | Self::Output { .. } | Self::Usage(_) | Self::Plot(_) => exit::USAGE,
             Self::Regression { .. } => exit::REGRESSION,
             Self::Statics(QuasistaticError::NotConverged { .. }) => exit::NUMERICAL,
             Self::Statics(_) => exit::USAGE,

@@ -13,6 +13,7 @@ pub mod config;
 pub mod crossing;
 mod error;
 pub mod output;
+pub mod plot;
 pub mod statics;
 pub mod summary;
 pub mod sweep;
@@ -27,5 +28,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Run(args) => commands::run::run(args, out),
         cli::Command::Sweep(args) => commands::sweep::run(args, out),
         cli::Command::Check(args) => commands::check::run(args, out),
+        cli::Command::Plot(args) => commands::plot::run(args, out),
     }
 }

@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod modes;
+pub mod plot;
 pub mod run;
 pub mod statics;
 pub mod sweep;

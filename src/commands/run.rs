@@ -3,16 +3,26 @@
 use crate::Error;
 use crate::cli::RunArgs;
 use crate::config::{self, Integration, Scenario};
-use crate::crossing::Crossing;
+use crate::crossing::{Crossing, RunResult};
 use crate::output::mcap::{McapContext, write_mcap};
 use crate::output::write_atomically;
 use crate::summary::Summary;
 use std::collections::BTreeMap;
 use std::io::Write;
 
-/// Runs `bridgedyn run`.
-pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
-    let scenario = config::load(&args.config.config, &args.config.overrides)?;
+/// One crossing: the model, its time histories and its peaks.
+pub struct RunOutcome {
+    /// The bridge and its modes.
+    pub crossing: Crossing,
+    /// The samples (when recorded) and the peaks.
+    pub result: RunResult,
+    /// The peaks, as `--json` prints them.
+    pub summary: Summary,
+}
+
+/// Runs the crossing of `scenario`, recording samples when `record` is set,
+/// and warns on stderr if the wheel would leave the deck.
+pub fn compute(scenario: &Scenario, record: bool) -> Result<RunOutcome, Error> {
     let vehicle = scenario.load.vehicle.ok_or_else(|| {
         Error::Usage(
             "[load] has no vehicle: give speed_parameter, frequency_ratio and mass_ratio \
@@ -20,9 +30,8 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
                 .into(),
         )
     })?;
-    let crossing = Crossing::new(&scenario)?;
+    let crossing = Crossing::new(scenario)?;
     let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
-    let record = args.output.is_some();
     let result = crossing.run(&sprung, scenario.solver.integration, record)?;
     let summary = Summary::new(&crossing, &result);
     if let Some(x) = summary.x_at_contact_lost {
@@ -31,15 +40,36 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
              leave the deck there, which the linear model ignores (contact_lost = true)"
         );
     }
+    Ok(RunOutcome {
+        crossing,
+        result,
+        summary,
+    })
+}
+
+/// Writes the recorded samples of `outcome` as MCAP.
+pub fn write_run_mcap<W: std::io::Write + std::io::Seek>(
+    w: W,
+    scenario: &Scenario,
+    outcome: &RunOutcome,
+) -> std::io::Result<()> {
+    let context = McapContext {
+        resolved_config: &scenario.resolved,
+        points: &scenario.output.points,
+        metadata: run_metadata(scenario, &outcome.crossing),
+    };
+    write_mcap(w, &outcome.result, &context)
+}
+
+/// Runs `bridgedyn run`.
+pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
+    let scenario = config::load(&args.config.config, &args.config.overrides)?;
+    let outcome = compute(&scenario, args.output.is_some())?;
     if let Some(path) = &args.output {
-        let context = McapContext {
-            resolved_config: &scenario.resolved,
-            points: &scenario.output.points,
-            metadata: run_metadata(&scenario, &crossing),
-        };
-        write_atomically(path, |w| write_mcap(w, &result, &context))?;
+        write_atomically(path, |w| write_run_mcap(w, &scenario, &outcome))?;
     }
-    let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    let summary = &outcome.summary;
+    let text = serde_json::to_string_pretty(summary).expect("summary serialises");
     if let Some(path) = &args.summary {
         write_atomically(path, |w| writeln!(w, "{text}"))?;
     }
@@ -53,7 +83,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         write_report(
             &scenario,
             &args.config.config.display().to_string(),
-            &summary,
+            summary,
             out,
         )
         .map_err(write_error)?;

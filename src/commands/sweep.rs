@@ -24,20 +24,31 @@ struct CaseJson<'a> {
     summary: &'a Summary,
 }
 
-/// Runs `bridgedyn sweep`.
-pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
-    let path = &args.config.config;
-    let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|source| crate::config::ConfigError::Read {
-            path: origin.clone(),
-            source,
-        })?;
+/// The cases of a sweep and their peaks, in grid order.
+pub struct SweepOutcome {
+    /// The swept keys, outermost first.
+    pub keys: Vec<String>,
+    /// Each case's grid values, as given.
+    pub values: Vec<Vec<String>>,
+    /// Each case's peaks.
+    pub summaries: Vec<Summary>,
+}
+
+/// Runs every case of the config `text` (named `origin`) over `specs`, or
+/// over its `sweep.grid` when `specs` is empty, on `jobs` threads (default:
+/// all cores), drawing a progress bar on stderr.
+pub fn compute(
+    text: &str,
+    origin: &str,
+    overrides: &[String],
+    specs: &[String],
+    jobs: Option<usize>,
+) -> Result<SweepOutcome, Error> {
     // Grids from the command line, or else from the config's [sweep] table.
-    let specs = if args.grids.is_empty() {
-        crate::config::parse(&text, &origin, &args.config.overrides)?.sweep_grids
+    let specs = if specs.is_empty() {
+        crate::config::parse(text, origin, overrides)?.sweep_grids
     } else {
-        args.grids.clone()
+        specs.to_vec()
     };
     if specs.is_empty() {
         return Err(Error::Usage(
@@ -48,8 +59,8 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
         .iter()
         .map(|g| parse_grid(g))
         .collect::<Result<_, _>>()?;
-    let all = cases(&text, &origin, &args.config.overrides, &grids)?;
-    let jobs = match args.jobs {
+    let all = cases(text, origin, overrides, &grids)?;
+    let jobs = match jobs {
         Some(0) => return Err(Error::Usage("--jobs 0: must be at least 1".into())),
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, usize::from),
@@ -67,15 +78,48 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
     }
     let summaries = pool.install(|| run_cases(&all, &|| bar.inc(1)))?;
     bar.finish_and_clear();
-    let keys: Vec<String> = grids.iter().map(|g| g.key.clone()).collect();
-    let values: Vec<Vec<String>> = all.iter().map(|c| c.values.clone()).collect();
-    write_atomically(&args.output, |w| write_csv(&keys, &values, &summaries, w))?;
+    let lost = summaries.iter().filter(|s| s.contact_lost).count();
+    if lost > 0 {
+        eprintln!(
+            "warning: in {lost} of {} cases the interaction force becomes negative (contact_lost = true in the CSV)",
+            summaries.len()
+        );
+    }
+    Ok(SweepOutcome {
+        keys: grids.iter().map(|g| g.key.clone()).collect(),
+        values: all.into_iter().map(|c| c.values).collect(),
+        summaries,
+    })
+}
+
+/// Runs `bridgedyn sweep`.
+pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
+    let path = &args.config.config;
+    let origin = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|source| crate::config::ConfigError::Read {
+            path: origin.clone(),
+            source,
+        })?;
+    let outcome = compute(
+        &text,
+        &origin,
+        &args.config.overrides,
+        &args.grids,
+        args.jobs,
+    )?;
+    let SweepOutcome {
+        keys,
+        values,
+        summaries,
+    } = &outcome;
+    write_atomically(&args.output, |w| write_csv(&outcome, w))?;
     if let Some(json_path) = &args.json {
         let doc = SweepJson {
             grid: keys.iter().map(String::as_str).collect(),
             cases: values
                 .iter()
-                .zip(&summaries)
+                .zip(summaries)
                 .map(|(v, s)| CaseJson {
                     values: v,
                     summary: s,
@@ -87,15 +131,8 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
     }
     if let Some(mcap_path) = &args.mcap {
         write_atomically(mcap_path, |w| {
-            write_spectrum_mcap(w, &keys, &values, &summaries)
+            write_spectrum_mcap(w, keys, values, summaries)
         })?;
-    }
-    let lost = summaries.iter().filter(|s| s.contact_lost).count();
-    if lost > 0 {
-        eprintln!(
-            "warning: in {lost} of {} cases the interaction force becomes negative (contact_lost = true in the CSV)",
-            summaries.len()
-        );
     }
     writeln!(
         out,
@@ -111,12 +148,12 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
 }
 
 /// One row per case and output point; swept keys first, by their dotted names.
-fn write_csv(
-    keys: &[String],
-    values: &[Vec<String>],
-    summaries: &[Summary],
-    w: &mut impl Write,
-) -> std::io::Result<()> {
+pub fn write_csv(outcome: &SweepOutcome, w: &mut impl Write) -> std::io::Result<()> {
+    let SweepOutcome {
+        keys,
+        values,
+        summaries,
+    } = outcome;
     let field = |v: &str| {
         if v.contains([',', '"', '\n']) {
             format!("\"{}\"", v.replace('"', "\"\""))

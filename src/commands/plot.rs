@@ -1,0 +1,212 @@
+//! `bridgedyn plot`: SVG (and PNG) figures from sweep CSVs, run MCAPs and
+//! configs. The figures are described in [`crate::plot`].
+
+use crate::Error;
+use crate::cli::PlotArgs;
+use crate::commands::{run as run_command, sweep as sweep_command};
+use crate::output::write_atomically;
+use crate::plot::history::{self, History};
+use crate::plot::spectrum::{self, SweepTable};
+use crate::plot::{Figure, PlotError, file_label, png, svg};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What an input is, by its extension.
+enum InputKind {
+    SweepCsv,
+    RunMcap,
+    Config,
+}
+
+fn kind_of(path: &Path) -> Result<InputKind, PlotError> {
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        Some("csv") => Ok(InputKind::SweepCsv),
+        Some("mcap") => Ok(InputKind::RunMcap),
+        Some("toml") => Ok(InputKind::Config),
+        _ => Err(PlotError::UnknownKind {
+            path: path.display().to_string(),
+        }),
+    }
+}
+
+/// Runs `bridgedyn plot`.
+pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
+    if args.title.is_some() && args.inputs.len() > 1 {
+        return Err(Error::Usage(format!(
+            "--title applies to one INPUT; {} were given",
+            args.inputs.len()
+        )));
+    }
+    let targets = targets(args)?;
+    // Every figure is drawn before any file is written.
+    let mut drawn = Vec::with_capacity(args.inputs.len());
+    for input in &args.inputs {
+        let figure = figure_of(input, args)?;
+        let svg = svg::render(&figure)?;
+        let png = if args.png {
+            Some(png::render(&svg)?)
+        } else {
+            None
+        };
+        drawn.push((figure, svg, png));
+    }
+    if args.inputs.len() > 1 {
+        std::fs::create_dir_all(&args.output).map_err(|source| Error::Output {
+            what: args.output.display().to_string(),
+            source,
+        })?;
+    }
+    for ((figure, svg, png), target) in drawn.iter().zip(&targets) {
+        write_atomically(target, |w| w.write_all(svg.as_bytes()))?;
+        let mut written = target.display().to_string();
+        if let Some(png) = png {
+            let png_path = target.with_extension("png");
+            write_atomically(&png_path, |w| w.write_all(png))?;
+            written = format!("{written} and {}", png_path.display());
+        }
+        let series: usize = figure.panels.iter().map(|p| p.series.len()).sum();
+        writeln!(
+            out,
+            "{written}: \"{}\", {} panels, {series} lines",
+            figure.title,
+            figure.panels.len()
+        )
+        .map_err(|source| Error::Output {
+            what: "standard output".into(),
+            source,
+        })?;
+    }
+    Ok(())
+}
+
+/// The SVG path of each input.
+fn targets(args: &PlotArgs) -> Result<Vec<PathBuf>, Error> {
+    let stem_in = |folder: &Path, input: &Path| {
+        let stem = input
+            .file_stem()
+            .map_or_else(|| "figure".into(), |s| s.to_string_lossy().into_owned());
+        folder.join(format!("{stem}.svg"))
+    };
+    let output = &args.output;
+    let into_folder = args.inputs.len() > 1
+        || output.is_dir()
+        || output.as_os_str().to_string_lossy().ends_with(['/', '\\']);
+    if !into_folder {
+        let is_svg = output
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+        if !is_svg {
+            return Err(Error::Usage(format!(
+                "-o {}: the figure is SVG, so name it *.svg (--png adds a PNG beside it), or \
+                 give a folder",
+                output.display()
+            )));
+        }
+        return Ok(vec![output.clone()]);
+    }
+    if output.exists() && !output.is_dir() {
+        return Err(Error::Usage(format!(
+            "-o {}: with several inputs -o is a folder, and this is a file",
+            output.display()
+        )));
+    }
+    let targets: Vec<PathBuf> = args.inputs.iter().map(|i| stem_in(output, i)).collect();
+    for (k, target) in targets.iter().enumerate() {
+        if let Some(j) = targets[..k].iter().position(|t| t == target) {
+            return Err(Error::Usage(format!(
+                "{} and {} would both be drawn to {}; plot them in separate folders",
+                args.inputs[j].display(),
+                args.inputs[k].display(),
+                target.display()
+            )));
+        }
+    }
+    Ok(targets)
+}
+
+/// Reads (or, for a config, computes) one input and lays out its figure.
+fn figure_of(input: &Path, args: &PlotArgs) -> Result<Figure, Error> {
+    let origin = input.display().to_string();
+    let read_error = |source| PlotError::Read {
+        path: origin.clone(),
+        source,
+    };
+    let kind = kind_of(input)?;
+    if !matches!(kind, InputKind::Config) && !args.overrides.is_empty() {
+        return Err(Error::Usage(format!(
+            "--set applies to config inputs; {origin} holds results already"
+        )));
+    }
+    let default_title = || args.title.clone().unwrap_or_else(|| file_label(input));
+    match kind {
+        InputKind::SweepCsv => {
+            let text = std::fs::read_to_string(input).map_err(read_error)?;
+            let table = SweepTable::parse(&text, &origin)?;
+            Ok(spectrum::figure(
+                &table,
+                args.x_key.as_deref(),
+                &default_title(),
+            )?)
+        }
+        InputKind::RunMcap => {
+            no_axis_key(args, &origin)?;
+            let bytes = std::fs::read(input).map_err(read_error)?;
+            let history = History::parse(&bytes, &origin)?;
+            let title = args
+                .title
+                .clone()
+                .or_else(|| history.title.clone())
+                .unwrap_or_else(|| file_label(input));
+            Ok(history::figure(&history, &title))
+        }
+        InputKind::Config => {
+            let text = std::fs::read_to_string(input).map_err(|source| {
+                crate::config::ConfigError::Read {
+                    path: origin.clone(),
+                    source,
+                }
+            })?;
+            let scenario = crate::config::parse(&text, &origin, &args.overrides)?;
+            let title = args
+                .title
+                .clone()
+                .or_else(|| scenario.title.clone())
+                .unwrap_or_else(|| file_label(input));
+            if scenario.sweep_grids.is_empty() {
+                no_axis_key(args, &origin)?;
+                let outcome = run_command::compute(&scenario, true)?;
+                let mut mcap = std::io::Cursor::new(Vec::new());
+                run_command::write_run_mcap(&mut mcap, &scenario, &outcome).map_err(|source| {
+                    Error::Output {
+                        what: format!("the MCAP of {origin}, in memory"),
+                        source,
+                    }
+                })?;
+                let history = History::parse(mcap.get_ref(), &origin)?;
+                Ok(history::figure(&history, &title))
+            } else {
+                let outcome =
+                    sweep_command::compute(&text, &origin, &args.overrides, &[], args.jobs)?;
+                let mut csv = Vec::new();
+                sweep_command::write_csv(&outcome, &mut csv).map_err(|source| Error::Output {
+                    what: format!("the CSV of {origin}, in memory"),
+                    source,
+                })?;
+                let table = SweepTable::parse(&String::from_utf8_lossy(&csv), &origin)?;
+                Ok(spectrum::figure(&table, args.x_key.as_deref(), &title)?)
+            }
+        }
+    }
+}
+
+fn no_axis_key(args: &PlotArgs, origin: &str) -> Result<(), Error> {
+    match &args.x_key {
+        Some(key) => Err(Error::Usage(format!(
+            "--x {key}: applies to sweeps; {origin} is one crossing, plotted against x/a"
+        ))),
+        None => Ok(()),
+    }
+}

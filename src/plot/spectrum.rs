@@ -1,0 +1,301 @@
+//! Amplification spectra and transverse distributions from a `sweep` CSV.
+//!
+//! Plots AFD_max = max_t W(t)/δ_D and AFM_max = max_t M(t)/δ_M (eqs. 18–19)
+//! of every output point against one column: by default the innermost
+//! numeric swept key that varies, as in Figs. 2–9, or y/b when only the
+//! output points vary, as in Figs. 17–18. Every other varying column, and the
+//! point, splits the rows into series. When `bridge.model` varies, plate and
+//! beam lines of the same case share a colour and the beam's is dashed, as in
+//! Figs. 6–7.
+
+use super::{Figure, Panel, PlotError, Series, quantity_label, value_label};
+
+/// The columns every sweep CSV has after the swept keys.
+const RESULT_COLUMNS: [&str; 8] = [
+    "y",
+    "afd_max",
+    "afm_max",
+    "x_at_afd_max",
+    "x_at_afm_max",
+    "r_max",
+    "r_min",
+    "contact_lost",
+];
+
+/// A sweep CSV, as far as the figures need it.
+#[derive(Debug, Clone)]
+pub struct SweepTable {
+    /// Names the CSV in errors.
+    pub origin: String,
+    /// The swept keys, in grid order (outermost first).
+    pub keys: Vec<String>,
+    /// One row per case and output point.
+    pub rows: Vec<SweepRow>,
+}
+
+/// One row of a sweep CSV.
+#[derive(Debug, Clone)]
+pub struct SweepRow {
+    /// The swept keys' values, as written.
+    pub values: Vec<String>,
+    /// The output point, y/b, as written.
+    pub y: String,
+    /// AFD_max at the point.
+    pub afd_max: f64,
+    /// AFM_max at the point.
+    pub afm_max: f64,
+}
+
+impl SweepTable {
+    /// Reads the CSV `text`; `path` names it in errors.
+    pub fn parse(text: &str, path: &str) -> Result<Self, PlotError> {
+        let not_ours = |reason: String| PlotError::NotOurs {
+            path: path.into(),
+            kind: "sweep CSV",
+            reason,
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(text.as_bytes());
+        let header: Vec<String> = reader
+            .headers()
+            .map_err(|e| not_ours(e.to_string()))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        if header.iter().all(|h| h.is_empty()) {
+            return Err(PlotError::Empty {
+                path: path.into(),
+                reason: "the file is empty".into(),
+            });
+        }
+        let column = |name: &str| {
+            header.iter().position(|h| h == name).ok_or_else(|| {
+                not_ours(format!(
+                    "no `{name}` column (the header is `{}`)",
+                    header.join(",")
+                ))
+            })
+        };
+        let y = column("y")?;
+        let afd = column("afd_max")?;
+        let afm = column("afm_max")?;
+        let keys = header[..y].to_vec();
+        if let Some(extra) = header[y..]
+            .iter()
+            .find(|h| !RESULT_COLUMNS.contains(&h.as_str()))
+        {
+            return Err(not_ours(format!(
+                "unexpected column `{extra}` after `y`: swept keys come first"
+            )));
+        }
+        let mut rows = Vec::new();
+        for (index, record) in reader.records().enumerate() {
+            let line = index + 2;
+            let record = record.map_err(|e| not_ours(format!("line {line}: {e}")))?;
+            if record.len() != header.len() {
+                return Err(not_ours(format!(
+                    "line {line} has {} fields, the header {}",
+                    record.len(),
+                    header.len()
+                )));
+            }
+            let number = |at: usize| {
+                record[at]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| PlotError::BadNumber {
+                        path: path.into(),
+                        location: format!("line {line}, column `{}`", header[at]),
+                        value: record[at].into(),
+                    })
+            };
+            number(y)?;
+            rows.push(SweepRow {
+                values: record.iter().take(y).map(str::to_string).collect(),
+                y: record[y].to_string(),
+                afd_max: number(afd)?,
+                afm_max: number(afm)?,
+            });
+        }
+        if rows.is_empty() {
+            return Err(PlotError::Empty {
+                path: path.into(),
+                reason: "the CSV has a header but no rows".into(),
+            });
+        }
+        Ok(Self {
+            origin: path.into(),
+            keys,
+            rows,
+        })
+    }
+
+    /// The value of column `key` (a swept key or `y`) in `row`.
+    fn value<'a>(&self, row: &'a SweepRow, key: usize) -> &'a str {
+        if key == self.keys.len() {
+            &row.y
+        } else {
+            &row.values[key]
+        }
+    }
+
+    /// The columns that take more than one value, in column order, `y`
+    /// (index `keys.len()`) last.
+    fn varying(&self) -> Vec<usize> {
+        (0..=self.keys.len())
+            .filter(|&k| {
+                let first = self.value(&self.rows[0], k);
+                self.rows.iter().any(|r| self.value(r, k) != first)
+            })
+            .collect()
+    }
+
+    fn column_name(&self, key: usize) -> &str {
+        self.keys.get(key).map_or("y", String::as_str)
+    }
+
+    fn is_numeric(&self, key: usize) -> bool {
+        self.rows
+            .iter()
+            .all(|r| self.value(r, key).parse::<f64>().is_ok_and(f64::is_finite))
+    }
+}
+
+/// Draws AFD_max and AFM_max of `table` against `x_key` (default: see the
+/// module documentation), one panel each.
+pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Figure, PlotError> {
+    let varying = table.varying();
+    let x = match x_key {
+        Some(name) => {
+            let k = (0..=table.keys.len())
+                .find(|&k| table.column_name(k) == name)
+                .ok_or_else(|| PlotError::BadAxis {
+                    key: name.into(),
+                    reason: format!(
+                        "not a column of the CSV; the swept keys are {} (and y)",
+                        list(&table.keys)
+                    ),
+                })?;
+            if !table.is_numeric(k) {
+                return Err(PlotError::BadAxis {
+                    key: name.into(),
+                    reason: "its values are not all numbers".into(),
+                });
+            }
+            k
+        }
+        None => default_axis(table, &varying)?,
+    };
+    // Series: the other varying columns (and the point, unless it is the axis).
+    let mut splits: Vec<usize> = varying.iter().copied().filter(|&k| k != x).collect();
+    if x != table.keys.len() && !splits.contains(&table.keys.len()) {
+        splits.push(table.keys.len());
+    }
+    let model = table.keys.iter().position(|k| k == "bridge.model");
+    let mut groups: Vec<(Vec<&str>, Vec<&SweepRow>)> = Vec::new();
+    for row in &table.rows {
+        let id: Vec<&str> = splits.iter().map(|&k| table.value(row, k)).collect();
+        match groups.iter_mut().find(|(g, _)| *g == id) {
+            Some((_, rows)) => rows.push(row),
+            None => groups.push((id, vec![row])),
+        }
+    }
+    // Lines that differ only in the model share a colour.
+    let mut colours: Vec<Vec<&str>> = Vec::new();
+    let mut panels = Vec::new();
+    for (y_label, pick) in [
+        (
+            "AFD max",
+            (|r: &SweepRow| r.afd_max) as fn(&SweepRow) -> f64,
+        ),
+        ("AFM max", |r: &SweepRow| r.afm_max),
+    ] {
+        let mut series = Vec::new();
+        for (id, rows) in &groups {
+            let without_model: Vec<&str> = splits
+                .iter()
+                .zip(id)
+                .filter(|&(&k, _)| Some(k) != model)
+                .map(|(_, v)| *v)
+                .collect();
+            let colour = match colours.iter().position(|c| *c == without_model) {
+                Some(c) => c,
+                None => {
+                    colours.push(without_model);
+                    colours.len() - 1
+                }
+            };
+            let dashed =
+                model.is_some_and(|m| splits.contains(&m) && table.value(rows[0], m) == "beam");
+            let mut points: Vec<(f64, f64)> = rows
+                .iter()
+                .map(|r| {
+                    (
+                        table.value(r, x).parse::<f64>().unwrap_or(f64::NAN),
+                        pick(r),
+                    )
+                })
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let label = if splits.is_empty() {
+                y_label.to_string()
+            } else {
+                splits
+                    .iter()
+                    .zip(id)
+                    .map(|(&k, v)| value_label(table.column_name(k), v))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            series.push(Series {
+                label,
+                points,
+                colour,
+                dashed,
+            });
+        }
+        panels.push(Panel {
+            x_label: quantity_label(table.column_name(x)),
+            y_label: y_label.into(),
+            series,
+            reference: Some(1.0),
+        });
+    }
+    Ok(Figure {
+        title: title.into(),
+        panels,
+    })
+}
+
+/// The innermost numeric swept key that varies, else y when the points vary.
+fn default_axis(table: &SweepTable, varying: &[usize]) -> Result<usize, PlotError> {
+    let swept = varying
+        .iter()
+        .rev()
+        .copied()
+        .find(|&k| k < table.keys.len() && table.is_numeric(k));
+    swept
+        .or_else(|| {
+            varying
+                .contains(&table.keys.len())
+                .then_some(table.keys.len())
+        })
+        .ok_or_else(|| PlotError::Empty {
+            path: table.origin.clone(),
+            reason: format!(
+                "no numeric column varies (swept keys: {}; one output point); plot a run's \
+                 MCAP for its history instead",
+                list(&table.keys)
+            ),
+        })
+}
+
+fn list(keys: &[String]) -> String {
+    if keys.is_empty() {
+        "none".into()
+    } else {
+        keys.join(", ")
+    }
+}

@@ -1,0 +1,267 @@
+//! Draws a [`Figure`] as SVG with plotters' SVG backend.
+//!
+//! Text is written as `<text>` in the generic `sans-serif` family, so no
+//! font is needed to draw; the viewer (or [`super::png`]) supplies one.
+//! Every data series is one `<polyline class="series" data-panel="P">`
+//! with a `<title>` (a browser shows it on hover) naming the series and its
+//! extremes; all other lines are 1 px wide and carry no class, so a reader
+//! of the file can tell the data from the axes.
+
+use super::{Figure, Panel, PlotError, Series};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Width of the whole figure, px.
+const WIDTH: u32 = 960;
+/// Height of one panel, px.
+const PANEL_HEIGHT: u32 = 380;
+/// Height of the title band, px.
+const TITLE_HEIGHT: u32 = 44;
+/// Width of the legend beside each panel, px.
+const LEGEND_WIDTH: u32 = 270;
+/// Stroke width of data lines; everything else is drawn 1 px wide.
+const DATA_STROKE: u32 = 2;
+/// The dash pattern of dashed series, px.
+const DASH: &str = "8 5";
+
+/// Tableau 10, then its light variants: distinct colours for up to 20 lines.
+const PALETTE: [RGBColor; 20] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(174, 199, 232),
+    RGBColor(255, 187, 120),
+    RGBColor(152, 223, 138),
+    RGBColor(255, 152, 150),
+    RGBColor(197, 176, 213),
+    RGBColor(196, 156, 148),
+    RGBColor(247, 182, 210),
+    RGBColor(199, 199, 199),
+    RGBColor(219, 219, 141),
+    RGBColor(158, 218, 229),
+];
+
+/// The SVG document of `figure`.
+pub fn render(figure: &Figure) -> Result<String, PlotError> {
+    let fail = |e: &dyn std::fmt::Display| PlotError::Render {
+        what: format!("\"{}\"", figure.title),
+        reason: e.to_string(),
+    };
+    if figure.panels.is_empty() {
+        return Err(fail(&"the figure has no panels"));
+    }
+    for (p, panel) in figure.panels.iter().enumerate() {
+        if let Some(s) = panel.series.iter().find(|s| s.points.len() < 2) {
+            return Err(fail(&format!(
+                "series \"{}\" of panel {} has {} point(s); a line needs two",
+                s.label,
+                p + 1,
+                s.points.len()
+            )));
+        }
+        if panel
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .any(|p| !p.0.is_finite() || !p.1.is_finite())
+        {
+            return Err(fail(&format!("panel {} holds a non-finite value", p + 1)));
+        }
+    }
+    let height = TITLE_HEIGHT + PANEL_HEIGHT * figure.panels.len() as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&e))?;
+        let (title, body) = root.split_vertically(TITLE_HEIGHT);
+        title
+            .draw(&Text::new(
+                figure.title.clone(),
+                (WIDTH as i32 / 2, 14),
+                ("sans-serif", 19)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Center, VPos::Top)),
+            ))
+            .map_err(|e| fail(&e))?;
+        let areas = body.split_evenly((figure.panels.len(), 1));
+        for (panel, area) in figure.panels.iter().zip(&areas) {
+            draw_panel(panel, area).map_err(|e| fail(&e))?;
+        }
+        root.present().map_err(|e| fail(&e))?;
+    }
+    tag_series(&svg, figure).map_err(|e| fail(&e))
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    panel: &Panel,
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (plot, legend) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
+    let (x_range, y_range) = ranges(panel);
+    let mut chart = ChartBuilder::on(&plot)
+        .margin_top(10)
+        .margin_left(10)
+        .margin_right(16)
+        .margin_bottom(6)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x_range.clone(), y_range)?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .axis_desc_style(("sans-serif", 15))
+        .label_style(("sans-serif", 13))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()?;
+    if let Some(level) = panel.reference {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x_range.start, level), (x_range.end, level)],
+            BLACK.mix(0.55).stroke_width(1),
+        )))?;
+    }
+    for series in &panel.series {
+        chart.draw_series(LineSeries::new(
+            series.points.iter().copied(),
+            colour(series).stroke_width(DATA_STROKE),
+        ))?;
+    }
+    draw_legend(&panel.series, &legend)
+}
+
+/// Axis ranges: the data's x extent; the y extent with the reference level,
+/// padded by 5%.
+fn ranges(panel: &Panel) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let points = || panel.series.iter().flat_map(|s| &s.points);
+    let (mut x0, mut x1) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
+    let (mut y0, mut y1) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+        (a.min(p.1), b.max(p.1))
+    });
+    if let Some(level) = panel.reference {
+        y0 = y0.min(level);
+        y1 = y1.max(level);
+    }
+    if x1 <= x0 {
+        (x0, x1) = (x0 - 0.5, x0 + 0.5);
+    }
+    let pad = 0.05 * (y1 - y0).max(1e-9 * y1.abs().max(1.0));
+    (y0, y1) = (y0 - pad, y1 + pad);
+    (x0..x1, y0..y1)
+}
+
+fn colour(series: &Series) -> RGBColor {
+    PALETTE[series.colour % PALETTE.len()]
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    series: &[Series],
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let top = 14;
+    let available = PANEL_HEIGHT as i32 - 2 * top;
+    let spacing = (available / series.len().max(1) as i32).clamp(9, 20);
+    let size = (spacing - 4).clamp(8, 13);
+    for (i, s) in series.iter().enumerate() {
+        let y = top + i as i32 * spacing;
+        if y > PANEL_HEIGHT as i32 - top {
+            break;
+        }
+        let style = colour(s).filled();
+        // The swatch is made of rectangles, so the only wide polylines in the
+        // file are the data.
+        if s.dashed {
+            for k in 0..3 {
+                area.draw(&Rectangle::new(
+                    [(4 + 11 * k, y - 1), (11 + 11 * k, y + 2)],
+                    style,
+                ))?;
+            }
+        } else {
+            area.draw(&Rectangle::new([(4, y - 1), (33, y + 2)], style))?;
+        }
+        area.draw(&Text::new(
+            s.label.clone(),
+            (40, y),
+            ("sans-serif", size)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Marks each data polyline with its class, panel, dash and a `<title>`.
+/// Fails if the drawing does not hold exactly one wide polyline per series.
+fn tag_series(svg: &str, figure: &Figure) -> Result<String, String> {
+    let mut all = figure
+        .panels
+        .iter()
+        .enumerate()
+        .flat_map(|(p, panel)| panel.series.iter().map(move |s| (p, s)));
+    let wide = format!("stroke-width=\"{DATA_STROKE}\"");
+    let mut out = String::with_capacity(svg.len() + 200 * figure.panels.len());
+    let mut rest = svg;
+    let mut tagged = 0;
+    while let Some(start) = rest.find("<polyline ") {
+        let end = start + rest[start..].find("/>").ok_or("an unclosed polyline")?;
+        let element = &rest[start..end];
+        out.push_str(&rest[..start]);
+        if element.contains(&wide) {
+            let (panel, series) = all.next().ok_or("more data lines than series")?;
+            tagged += 1;
+            out.push_str(&format!(
+                "<polyline class=\"series\" data-panel=\"{panel}\""
+            ));
+            if series.dashed {
+                out.push_str(&format!(" stroke-dasharray=\"{DASH}\""));
+            }
+            out.push_str(&element["<polyline".len()..]);
+            out.push_str("><title>");
+            out.push_str(&escape(&describe(series)));
+            out.push_str("</title></polyline>");
+        } else {
+            out.push_str(&rest[start..end + 2]);
+        }
+        rest = &rest[end + 2..];
+    }
+    out.push_str(rest);
+    if all.next().is_some() {
+        return Err(format!("only {tagged} data lines were drawn"));
+    }
+    Ok(out)
+}
+
+/// "label: max Y at x = X; min Y at x = X", full precision.
+pub fn describe(series: &Series) -> String {
+    let number = crate::config::display_number;
+    match (series.max(), series.min()) {
+        (Some(max), Some(min)) => format!(
+            "{}: max {} at x = {}; min {} at x = {}",
+            series.label,
+            number(max.1),
+            number(max.0),
+            number(min.1),
+            number(min.0)
+        ),
+        _ => series.label.clone(),
+    }
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
