@@ -1,0 +1,749 @@
+//! `bridgedyn plot`: the figures hold the data they claim to draw.
+//!
+//! Each SVG is parsed as XML (roxmltree is strict), its data polylines are
+//! matched to the CSV or MCAP they were drawn from, read here independently
+//! of the plotting code: one line per series, as many vertices as data
+//! points, the extremes named in each line's `<title>` equal to the data's,
+//! and every vertex on the same affine pixel map as the panel's other lines,
+//! within the one-pixel rounding of the SVG backend.
+
+mod common;
+
+use common::{bridgedyn, scratch_dir};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    scratch_dir("cli_plot").join(name)
+}
+
+/// Runs `bridgedyn ARGS...` and asserts success.
+fn ok(args: &[&str]) -> String {
+    let out = bridgedyn().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "bridgedyn {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// One data line of a figure.
+#[derive(Debug)]
+struct Line {
+    panel: usize,
+    title: String,
+    dashed: bool,
+    stroke: String,
+    pixels: Vec<(f64, f64)>,
+}
+
+/// The data lines of the SVG at `path`, and all its text.
+fn lines_of(path: &Path) -> (Vec<Line>, Vec<String>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let mut lines = Vec::new();
+    for node in doc.descendants().filter(|n| n.has_tag_name("polyline")) {
+        let wide = node.attribute("stroke-width") == Some("2");
+        if node.attribute("class") != Some("series") {
+            assert!(!wide, "a 2 px polyline without the series class");
+            continue;
+        }
+        let pixels = node
+            .attribute("points")
+            .unwrap()
+            .split_whitespace()
+            .map(|pair| {
+                let (x, y) = pair.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        let title = node
+            .children()
+            .find(|c| c.has_tag_name("title"))
+            .and_then(|t| t.text())
+            .unwrap_or_default()
+            .to_string();
+        lines.push(Line {
+            panel: node.attribute("data-panel").unwrap().parse().unwrap(),
+            title,
+            dashed: node.attribute("stroke-dasharray").is_some(),
+            stroke: node.attribute("stroke").unwrap().to_string(),
+            pixels,
+        });
+    }
+    let texts = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect();
+    (lines, texts)
+}
+
+/// The number after `word ` in a line's title ("... max 1.23 at x = 0.5").
+fn titled(title: &str, word: &str) -> (f64, f64) {
+    let rest = &title[title.find(&format!(" {word} ")).unwrap() + word.len() + 2..];
+    let mut parts = rest.split_whitespace();
+    let value = parts.next().unwrap().parse().unwrap();
+    let at = parts.nth(3).unwrap().trim_end_matches(';').parse().unwrap();
+    (value, at)
+}
+
+/// Asserts that `line` draws `data` (sorted by x): count, extremes, and the
+/// pixel map `map` of its panel.
+fn assert_draws(line: &Line, data: &[(f64, f64)], map: &PixelMap) {
+    assert_eq!(line.pixels.len(), data.len(), "{}", line.title);
+    let max = data
+        .iter()
+        .copied()
+        .reduce(|a, b| if b.1 > a.1 { b } else { a })
+        .unwrap();
+    let min = data
+        .iter()
+        .copied()
+        .reduce(|a, b| if b.1 < a.1 { b } else { a })
+        .unwrap();
+    assert_eq!(titled(&line.title, "max"), (max.1, max.0), "{}", line.title);
+    assert_eq!(titled(&line.title, "min"), (min.1, min.0), "{}", line.title);
+    for (&(x, y), &(px, py)) in data.iter().zip(&line.pixels) {
+        let (ex, ey) = map.pixel(x, y);
+        assert!(
+            (px - ex).abs() <= 2.0 && (py - ey).abs() <= 2.0,
+            "{}: ({x}, {y}) drawn at ({px}, {py}), expected ({ex:.1}, {ey:.1})",
+            line.title
+        );
+    }
+}
+
+/// The affine data-to-pixel map of a panel, fitted through the vertices of
+/// its extreme data points.
+struct PixelMap {
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl PixelMap {
+    fn fit(pairs: &[((f64, f64), (f64, f64))]) -> Self {
+        let axis = |get: &dyn Fn(&((f64, f64), (f64, f64))) -> (f64, f64)| {
+            let lo = pairs
+                .iter()
+                .map(get)
+                .reduce(|a, b| if b.0 < a.0 { b } else { a })
+                .unwrap();
+            let hi = pairs
+                .iter()
+                .map(get)
+                .reduce(|a, b| if b.0 > a.0 { b } else { a })
+                .unwrap();
+            let slope = (hi.1 - lo.1) / (hi.0 - lo.0);
+            (slope, lo.1 - slope * lo.0)
+        };
+        Self {
+            x: axis(&|p| (p.0.0, p.1.0)),
+            y: axis(&|p| (p.0.1, p.1.1)),
+        }
+    }
+
+    fn pixel(&self, x: f64, y: f64) -> (f64, f64) {
+        (self.x.0 * x + self.x.1, self.y.0 * y + self.y.1)
+    }
+}
+
+/// Checks every panel of `lines` against `expected[panel][series]`.
+fn assert_figure(lines: &[Line], expected: &[Vec<Vec<(f64, f64)>>]) {
+    let total: usize = expected.iter().map(Vec::len).sum();
+    assert_eq!(lines.len(), total, "data lines in the SVG");
+    for (panel, series) in expected.iter().enumerate() {
+        let drawn: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
+        assert_eq!(drawn.len(), series.len(), "lines in panel {panel}");
+        let pairs: Vec<_> = drawn
+            .iter()
+            .zip(series)
+            .flat_map(|(l, d)| d.iter().copied().zip(l.pixels.iter().copied()))
+            .collect();
+        let map = PixelMap::fit(&pairs);
+        assert!(map.x.0 > 0.0 && map.y.0 < 0.0, "x grows right, y up");
+        for (line, data) in drawn.iter().zip(series) {
+            assert_draws(line, data, &map);
+        }
+    }
+}
+
+/// A sweep CSV read by hand: header, rows of fields.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Rows grouped by the columns `by`, in order of first appearance; each
+/// group as (x, AFD) and (x, AFM) sorted by x.
+fn spectra(
+    header: &[String],
+    rows: &[Vec<String>],
+    x: &str,
+    by: &[&str],
+) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64)>>) {
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (xc, afd, afm) = (col(x), col("afd_max"), col("afm_max"));
+    let by: Vec<usize> = by.iter().map(|b| col(b)).collect();
+    let mut order: Vec<Vec<String>> = Vec::new();
+    let mut groups: BTreeMap<Vec<String>, (Vec<(f64, f64)>, Vec<(f64, f64)>)> = BTreeMap::new();
+    for row in rows {
+        let id: Vec<String> = by.iter().map(|&k| row[k].clone()).collect();
+        if !order.contains(&id) {
+            order.push(id.clone());
+        }
+        let g = groups.entry(id).or_default();
+        let xv: f64 = row[xc].parse().unwrap();
+        g.0.push((xv, row[afd].parse().unwrap()));
+        g.1.push((xv, row[afm].parse().unwrap()));
+    }
+    let sorted = |mut v: Vec<(f64, f64)>| {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    order
+        .iter()
+        .map(|id| {
+            let (d, m) = groups[id].clone();
+            (sorted(d), sorted(m))
+        })
+        .unzip()
+}
+
+#[test]
+fn spectrum_figure_draws_every_point_of_the_sweep() {
+    let csv = scratch("fig02.csv");
+    let svg = scratch("fig02.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig02.toml",
+        "--grid",
+        "load.speed_parameter=0.06:0.20:0.01",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let (header, rows) = read_csv(&csv);
+    assert_eq!(rows.len(), 15 * 3);
+    let (afd, afm) = spectra(&header, &rows, "load.speed_parameter", &["y"]);
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &[afd, afm]);
+    for label in ["AFD max", "AFM max", "speed parameter α", "fig02.csv"] {
+        assert!(texts.iter().any(|t| t == label), "no text `{label}`");
+    }
+    for y in ["-0.45", "0", "0.45"] {
+        assert!(
+            texts.contains(&format!("y/b {y}")),
+            "no legend entry for y/b {y}"
+        );
+    }
+}
+
+#[test]
+fn beam_and_plate_are_overlaid_in_one_colour() {
+    let csv = scratch("overlay.csv");
+    let svg = scratch("overlay.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig06.toml",
+        "--set",
+        "output.points=[0.0, 0.45]",
+        "--grid",
+        "bridge.model=plate,beam",
+        "--grid",
+        "load.speed_parameter=0.10:0.20:0.02",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let (header, rows) = read_csv(&csv);
+    let (afd, afm) = spectra(
+        &header,
+        &rows,
+        "load.speed_parameter",
+        &["bridge.model", "y"],
+    );
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &[afd, afm]);
+    // Per panel: plate y 0, plate y 0.45, beam y 0, beam y 0.45.
+    for panel in 0..2 {
+        let l: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
+        assert_eq!(
+            l.iter().map(|l| l.dashed).collect::<Vec<_>>(),
+            [false, false, true, true]
+        );
+        assert_eq!(
+            l[0].stroke, l[2].stroke,
+            "plate and beam of a point share a colour"
+        );
+        assert_eq!(l[1].stroke, l[3].stroke);
+        assert_ne!(l[0].stroke, l[1].stroke);
+    }
+    assert!(texts.iter().any(|t| t == "beam, y/b 0.45"), "{texts:?}");
+}
+
+#[test]
+fn transverse_distribution_is_drawn_against_y() {
+    let csv = scratch("fig17.csv");
+    let svg = scratch("fig17.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig17.toml",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let (header, rows) = read_csv(&csv);
+    assert_eq!(rows.len(), 21);
+    let (afd, afm) = spectra(&header, &rows, "y", &[]);
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &[afd, afm]);
+    assert!(texts.iter().any(|t| t.starts_with("y/b")), "{texts:?}");
+}
+
+#[test]
+fn an_axis_can_be_chosen() {
+    let csv = scratch("fig08.csv");
+    let svg = scratch("fig08-by-mass.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig08.toml",
+        "--grid",
+        "load.mass_ratio=0.25,0.5,1.0",
+        "--grid",
+        "load.frequency_ratio=0.2,0.6",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--x",
+        "load.mass_ratio",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let (header, rows) = read_csv(&csv);
+    let (afd, afm) = spectra(
+        &header,
+        &rows,
+        "load.mass_ratio",
+        &["load.frequency_ratio", "y"],
+    );
+    assert_eq!(afd.len(), 2 * 3);
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &[afd, afm]);
+    assert!(texts.iter().any(|t| t == "mass ratio δ₂"));
+}
+
+/// The /vehicle and /midspan messages of a run MCAP, read with the mcap crate.
+fn messages(path: &Path) -> (Vec<Value>, Vec<Value>) {
+    let bytes = std::fs::read(path).unwrap();
+    let (mut vehicle, mut midspan) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/vehicle" => vehicle.push(v),
+            "/midspan" => midspan.push(v),
+            _ => {}
+        }
+    }
+    (vehicle, midspan)
+}
+
+#[test]
+fn history_figure_draws_the_run_and_its_peaks() {
+    let mcap = scratch("fig11.mcap");
+    let summary = scratch("fig11.json");
+    let svg = scratch("fig11.svg");
+    ok(&[
+        "run",
+        "configs/paper/fig11.toml",
+        "-o",
+        mcap.to_str().unwrap(),
+        "--summary",
+        summary.to_str().unwrap(),
+    ]);
+    ok(&["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let (vehicle, midspan) = messages(&mcap);
+    let f = |v: &Value| v.as_f64().unwrap();
+    let force: Vec<(f64, f64)> = vehicle
+        .iter()
+        .map(|m| (f(&m["x"]), f(&m["interaction_force"])))
+        .collect();
+    let mut afs = Vec::new();
+    for k in 0..3 {
+        for q in ["afm", "afd"] {
+            afs.push(
+                midspan
+                    .iter()
+                    .map(|m| (f(&m["x"]), f(&m["points"][k][q])))
+                    .collect::<Vec<_>>(),
+            );
+        }
+    }
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &[vec![force], afs]);
+    // The drawn extremes are the run's peaks, found on the continuous solution.
+    let peaks: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(
+        titled(&lines[0].title, "max").0,
+        f(&peaks["interaction_force"]["max"])
+    );
+    for k in 0..3 {
+        let p = &peaks["points"][k];
+        assert_eq!(titled(&lines[1 + 2 * k].title, "max").0, f(&p["afm_max"]));
+        assert_eq!(titled(&lines[2 + 2 * k].title, "max").0, f(&p["afd_max"]));
+        assert!(lines[2 + 2 * k].dashed && !lines[1 + 2 * k].dashed);
+    }
+    for label in [
+        "Fig. 11: beam-and-slab bridge, eccentric load",
+        "R/(Mg)",
+        "load position x/a",
+        "AFM, y/b 0.45",
+        "AFD, y/b -0.45",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "no text `{label}` in {texts:?}"
+        );
+    }
+}
+
+#[test]
+fn a_config_is_plotted_as_its_output_would_be() {
+    let mcap = scratch("fig13.mcap");
+    let from_mcap = scratch("fig13-from-mcap.svg");
+    let from_config = scratch("fig13-from-config.svg");
+    ok(&[
+        "run",
+        "configs/paper/fig13.toml",
+        "-o",
+        mcap.to_str().unwrap(),
+    ]);
+    ok(&[
+        "plot",
+        mcap.to_str().unwrap(),
+        "-o",
+        from_mcap.to_str().unwrap(),
+    ]);
+    ok(&[
+        "plot",
+        "configs/paper/fig13.toml",
+        "-o",
+        from_config.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        std::fs::read(&from_mcap).unwrap(),
+        std::fs::read(&from_config).unwrap()
+    );
+
+    let csv = scratch("fig03.csv");
+    let from_csv = scratch("fig03-from-csv.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig03.toml",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--title",
+        "Fig. 3: amplification spectra, beam-and-slab bridge, load along y = 0",
+        "-o",
+        from_csv.to_str().unwrap(),
+    ]);
+    for jobs in ["1", "2"] {
+        let from_config = scratch(&format!("fig03-jobs{jobs}.svg"));
+        ok(&[
+            "plot",
+            "configs/paper/fig03.toml",
+            "--jobs",
+            jobs,
+            "-o",
+            from_config.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            std::fs::read(&from_csv).unwrap(),
+            std::fs::read(&from_config).unwrap()
+        );
+    }
+}
+
+#[test]
+fn several_inputs_go_to_a_folder_with_pngs() {
+    let folder = scratch("figures");
+    let _ = std::fs::remove_dir_all(&folder);
+    let report = ok(&[
+        "plot",
+        "configs/paper/fig12.toml",
+        "configs/paper/fig18.toml",
+        "--png",
+        "-o",
+        folder.to_str().unwrap(),
+    ]);
+    assert_eq!(report.lines().count(), 2, "{report}");
+    for stem in ["fig12", "fig18"] {
+        let svg = std::fs::read_to_string(folder.join(format!("{stem}.svg"))).unwrap();
+        let height: f64 = svg
+            .split("height=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let png = std::fs::read(folder.join(format!("{stem}.png"))).unwrap();
+        let image = resvg::tiny_skia::Pixmap::decode_png(&png).expect("a PNG");
+        assert_eq!((image.width(), image.height()), (1920, 2 * height as u32));
+        // The first line's colour, and dark text, are on the image.
+        let has = |r: u8, g: u8, b: u8| {
+            image.pixels().iter().any(|p| {
+                let c = p.demultiply();
+                (c.red(), c.green(), c.blue()) == (r, g, b)
+            })
+        };
+        assert!(
+            has(31, 119, 180),
+            "{stem}.png has no line in the first colour"
+        );
+        assert!(has(0, 0, 0), "{stem}.png has no black text or axes");
+    }
+}
+
+/// Runs `bridgedyn plot ARGS... -o OUT`, asserts exit 2, no OUT, and a
+/// message containing `needle`.
+fn refused(args: &[&str], needle: &str) {
+    let out_path = scratch("refused.svg");
+    let _ = std::fs::remove_file(&out_path);
+    let out = bridgedyn()
+        .arg("plot")
+        .args(args)
+        .args(["-o", out_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: `{needle}` not in: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out_path.exists(), "{args:?} wrote {}", out_path.display());
+}
+
+#[test]
+fn unknown_and_empty_inputs_are_refused() {
+    let write = |name: &str, bytes: &[u8]| {
+        let p = scratch(name);
+        std::fs::write(&p, bytes).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    refused(&[&write("notes.txt", b"hello")], "cannot tell what to plot");
+    refused(&[&scratch("missing.csv").to_string_lossy()], "cannot read");
+    refused(
+        &[&write("empty.csv", b"")],
+        "nothing to plot: the file is empty",
+    );
+    refused(
+        &[&write("header.csv", b"load.speed_parameter,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost\n")],
+        "nothing to plot: the CSV has a header but no rows",
+    );
+    refused(
+        &[&write(
+            "line.csv",
+            b"x,y,delta_d,delta_m,delta_my\n0,0,0,0,0\n",
+        )],
+        "not a bridgedyn sweep CSV: no `afd_max` column",
+    );
+    refused(
+        &[&write(
+            "nan.csv",
+            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,NaN,1\n0.2,0,1,1\n",
+        )],
+        "line 2, column `afd_max`: `NaN` is not a finite number",
+    );
+    refused(
+        &[&write(
+            "one.csv",
+            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1.1,1.2\n",
+        )],
+        "nothing to plot: no numeric column varies",
+    );
+    refused(&[&write("empty.mcap", b"")], "not a bridgedyn run MCAP");
+    refused(
+        &[&write("garbage.mcap", b"\x89MCAP0\r\nnot really")],
+        "not a bridgedyn run MCAP",
+    );
+    // A sweep's /spectrum MCAP is not a run.
+    let spectrum = scratch("spectrum.mcap");
+    ok(&[
+        "sweep",
+        "configs/paper/fig17.toml",
+        "-o",
+        scratch("spectrum.csv").to_str().unwrap(),
+        "--mcap",
+        spectrum.to_str().unwrap(),
+    ]);
+    refused(
+        &[spectrum.to_str().unwrap()],
+        "no /vehicle messages (topics: /spectrum)",
+    );
+    refused(
+        &["configs/paper/fig11.toml", "--set", "load.mass_ratio=-1"],
+        "load.mass_ratio",
+    );
+    refused(
+        &["configs/paper/fig03.toml", "--x", "load.lane"],
+        "--x load.lane: not a column",
+    );
+    refused(
+        &["configs/paper/fig11.toml", "--x", "y"],
+        "--x y: applies to sweeps",
+    );
+}
+
+#[test]
+fn bad_outputs_are_refused_before_any_work() {
+    let out = bridgedyn()
+        .args([
+            "plot",
+            "configs/paper/fig11.toml",
+            "-o",
+            scratch("fig11.png").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("name it *.svg"));
+    // Two inputs with one stem would overwrite each other.
+    let folder = scratch("clash");
+    let out = bridgedyn()
+        .args([
+            "plot",
+            "configs/paper/fig11.toml",
+            "configs/paper/fig11.toml",
+            "-o",
+        ])
+        .arg(&folder)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("would both be drawn to"));
+    // When one input fails, no figure is written.
+    let folder = scratch("partial");
+    let _ = std::fs::remove_dir_all(&folder);
+    let bad = scratch("bad.csv");
+    std::fs::write(&bad, "a,b\n").unwrap();
+    let out = bridgedyn()
+        .args(["plot", "configs/paper/fig11.toml"])
+        .arg(&bad)
+        .arg("-o")
+        .arg(&folder)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!folder.join("fig11.svg").exists());
+}
+
+/// Follows a Foxglove message path such as `/midspan.points[2].afm` into a
+/// message of its topic.
+fn resolve<'a>(message: &'a Value, fields: &str) -> Option<&'a Value> {
+    fields
+        .split('.')
+        .try_fold(message, |v, part| match part.split_once('[') {
+            Some((name, index)) => v
+                .get(name)?
+                .get(index.trim_end_matches(']').parse::<usize>().ok()?),
+            None => v.get(part),
+        })
+}
+
+#[test]
+fn foxglove_layout_plots_channels_a_run_writes() {
+    let layout: Value =
+        serde_json::from_str(&std::fs::read_to_string("configs/foxglove/bridgedyn.json").unwrap())
+            .unwrap();
+    let mcap = scratch("layout.mcap");
+    ok(&[
+        "run",
+        "configs/paper/fig11.toml",
+        "-o",
+        mcap.to_str().unwrap(),
+    ]);
+    let (vehicle, midspan) = messages(&mcap);
+    let panels = layout["configById"].as_object().unwrap();
+    assert!(panels.len() >= 3);
+    let mut plotted = Vec::new();
+    for (id, config) in panels {
+        assert!(id.starts_with("Plot!"), "{id}");
+        let x = config["xAxisPath"]["value"].as_str().unwrap();
+        let ys: Vec<&str> = config["paths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["value"].as_str().unwrap())
+            .collect();
+        for path in std::iter::once(x).chain(ys.iter().copied()) {
+            let (topic, fields) = path.split_once('.').unwrap();
+            let sample = match topic {
+                "/vehicle" => &vehicle[vehicle.len() / 2],
+                "/midspan" => &midspan[midspan.len() / 2],
+                other => panic!("{id} plots {other}, which a run does not write"),
+            };
+            assert!(
+                resolve(sample, fields).is_some_and(Value::is_number),
+                "{id}: {path} is not a number in a {topic} message"
+            );
+            assert_eq!(
+                topic,
+                x.split_once('.').unwrap().0,
+                "{id}: x and y from one topic"
+            );
+        }
+        plotted.extend(ys);
+    }
+    for needed in [
+        "/vehicle.interaction_force",
+        "/midspan.points[0].afm",
+        "/midspan.points[0].afd",
+    ] {
+        assert!(
+            plotted.contains(&needed),
+            "the layout does not plot {needed}"
+        );
+    }
+    // The layout tree names only panels that exist.
+    fn leaves(node: &Value, out: &mut Vec<String>) {
+        match node {
+            Value::String(id) => out.push(id.clone()),
+            Value::Object(split) => {
+                leaves(&split["first"], out);
+                leaves(&split["second"], out);
+            }
+            other => panic!("a layout node {other}"),
+        }
+    }
+    let mut ids = Vec::new();
+    leaves(&layout["layout"], &mut ids);
+    ids.sort();
+    let mut defined: Vec<String> = panels.keys().cloned().collect();
+    defined.sort();
+    assert_eq!(ids, defined);
+}
