@@ -349,6 +349,64 @@ fn an_axis_can_be_chosen() {
     assert!(texts.iter().any(|t| t == "mass ratio δ₂"));
 }
 
+#[test]
+fn crowded_spectra_get_a_row_of_panels_per_point() {
+    let csv = scratch("fig09.csv");
+    let svg = scratch("fig09.svg");
+    ok(&[
+        "sweep",
+        "configs/paper/fig09.toml",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    let (header, rows) = read_csv(&csv);
+    let by = ["load.speed_parameter", "load.mass_ratio", "y"];
+    let (afd, afm) = spectra(&header, &rows, "load.frequency_ratio", &by);
+    assert_eq!(afd.len(), 2 * 3 * 3);
+    // Groups cycle through the points fastest: group g is at point g % 3.
+    let mut expected = Vec::new();
+    for point in 0..3 {
+        for quantity in [&afd, &afm] {
+            expected.push(
+                quantity
+                    .iter()
+                    .skip(point)
+                    .step_by(3)
+                    .cloned()
+                    .collect::<Vec<_>>(),
+            );
+        }
+    }
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(&lines, &expected);
+    for label in [
+        "AFD max, y/b -0.45",
+        "AFM max, y/b 0",
+        "AFM max, y/b 0.45",
+        "α 0.174, δ₂ 1.0",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "no text `{label}` in {texts:?}"
+        );
+    }
+    // The same case has the same colour at every point.
+    let stroke = |panel: usize, k: usize| {
+        &lines
+            .iter()
+            .filter(|l| l.panel == panel)
+            .nth(k)
+            .unwrap()
+            .stroke
+    };
+    for k in 0..6 {
+        assert_eq!(stroke(0, k), stroke(5, k));
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("width=\"1920\""), "two columns of 960 px");
+}
+
 /// The /vehicle and /midspan messages of a run MCAP, read with the mcap crate.
 fn messages(path: &Path) -> (Vec<Value>, Vec<Value>) {
     let bytes = std::fs::read(path).unwrap();
@@ -603,7 +661,7 @@ fn unknown_and_empty_inputs_are_refused() {
     ]);
     refused(
         &[spectrum.to_str().unwrap()],
-        "no /vehicle messages (topics: /spectrum)",
+        "no /vehicle messages (topics: /spectrum); a sweep's /spectrum MCAP is plotted from the sweep's CSV",
     );
     refused(
         &["configs/paper/fig11.toml", "--set", "load.mass_ratio=-1"],

@@ -105,9 +105,14 @@ impl History {
                     reason: "the MCAP holds no messages".into(),
                 }
             } else {
+                let hint = if topics.contains("/spectrum") {
+                    "; a sweep's /spectrum MCAP is plotted from the sweep's CSV"
+                } else {
+                    ""
+                };
                 not_ours(format!(
-                    "no {missing} messages (topics: {})",
-                    topics.into_iter().collect::<Vec<_>>().join(", ")
+                    "no {missing} messages (topics: {}){hint}",
+                    topics.iter().cloned().collect::<Vec<_>>().join(", ")
                 ))
             });
         }
@@ -186,5 +191,6 @@ pub fn figure(history: &History, title: &str) -> Figure {
     Figure {
         title: title.into(),
         panels: vec![force, amplification],
+        columns: 1,
     }
 }

@@ -15,13 +15,15 @@ pub mod png;
 pub mod spectrum;
 pub mod svg;
 
-/// A figure: a title over panels stacked top to bottom.
+/// A figure: a title over a grid of panels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
     /// Names the case: the config's `title`, or the input file.
     pub title: String,
-    /// The panels, top to bottom.
+    /// The panels, row by row.
     pub panels: Vec<Panel>,
+    /// Panels per row.
+    pub columns: usize,
 }
 
 /// One chart: axes, and the series drawn on them.

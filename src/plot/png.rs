@@ -6,8 +6,8 @@
 
 use super::PlotError;
 
-/// Pixels per SVG unit: 2 gives a crisp 1920 px wide image.
-const SCALE: f32 = 2.0;
+/// The PNG's width, px: twice a one-column figure, for a crisp image.
+const WIDTH: f32 = 1920.0;
 
 /// The PNG image of the SVG document `svg`.
 pub fn render(svg: &str) -> Result<Vec<u8>, PlotError> {
@@ -24,10 +24,11 @@ pub fn render(svg: &str) -> Result<Vec<u8>, PlotError> {
     };
     *options.fontdb_mut() = fonts;
     let tree = resvg::usvg::Tree::from_str(svg, &options).map_err(|e| fail(e.to_string()))?;
+    let scale = WIDTH / tree.size().width();
     let size = tree
         .size()
         .to_int_size()
-        .scale_by(SCALE)
+        .scale_by(scale)
         .ok_or_else(|| fail("zero size".into()))?;
     let mut pixmap =
         resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| {
@@ -39,7 +40,7 @@ pub fn render(svg: &str) -> Result<Vec<u8>, PlotError> {
         })?;
     resvg::render(
         &tree,
-        resvg::tiny_skia::Transform::from_scale(SCALE, SCALE),
+        resvg::tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
     pixmap.encode_png().map_err(|e| fail(e.to_string()))

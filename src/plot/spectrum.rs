@@ -6,9 +6,14 @@
 //! output points vary, as in Figs. 17–18. Every other varying column, and the
 //! point, splits the rows into series. When `bridge.model` varies, plate and
 //! beam lines of the same case share a colour and the beam's is dashed, as in
-//! Figs. 6–7.
+//! Figs. 6–7. When a panel would hold more than ten lines over several
+//! points, each point gets its own row of panels, AFD beside AFM (Figs. 8–9).
 
 use super::{Figure, Panel, PlotError, Series, quantity_label, value_label};
+
+/// More lines than this in one panel, over several points, and each point
+/// gets its own row of panels.
+const MAX_LINES_PER_PANEL: usize = 10;
 
 /// The columns every sweep CSV has after the swept keys.
 const RESULT_COLUMNS: [&str; 8] = [
@@ -189,11 +194,11 @@ pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Fi
         None => default_axis(table, &varying)?,
     };
     // Series: the other varying columns (and the point, unless it is the axis).
+    let point = table.keys.len();
     let mut splits: Vec<usize> = varying.iter().copied().filter(|&k| k != x).collect();
-    if x != table.keys.len() && !splits.contains(&table.keys.len()) {
-        splits.push(table.keys.len());
+    if x != point && !splits.contains(&point) {
+        splits.push(point);
     }
-    let model = table.keys.iter().position(|k| k == "bridge.model");
     let mut groups: Vec<(Vec<&str>, Vec<&SweepRow>)> = Vec::new();
     for row in &table.rows {
         let id: Vec<&str> = splits.iter().map(|&k| table.value(row, k)).collect();
@@ -202,69 +207,104 @@ pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Fi
             None => groups.push((id, vec![row])),
         }
     }
-    // Lines that differ only in the model share a colour.
+    // Crowded panels are split by point: a row per point, AFD | AFM.
+    let distinct_points = {
+        let mut ys: Vec<&str> = table.rows.iter().map(|r| r.y.as_str()).collect();
+        ys.sort_unstable();
+        ys.dedup();
+        ys.len()
+    };
+    let per_point = x != point && distinct_points > 1 && groups.len() > MAX_LINES_PER_PANEL;
+    let line_keys: Vec<usize> = splits
+        .iter()
+        .copied()
+        .filter(|&k| !(per_point && k == point))
+        .collect();
+    let panel_points: Vec<Option<&str>> = if per_point {
+        let mut ys: Vec<&str> = Vec::new();
+        for r in &table.rows {
+            if !ys.contains(&r.y.as_str()) {
+                ys.push(&r.y);
+            }
+        }
+        ys.into_iter().map(Some).collect()
+    } else {
+        vec![None]
+    };
+    let model = table.keys.iter().position(|k| k == "bridge.model");
+    // Lines that differ only in the model (or the point's panel) share a colour.
     let mut colours: Vec<Vec<&str>> = Vec::new();
     let mut panels = Vec::new();
-    for (y_label, pick) in [
-        (
-            "AFD max",
-            (|r: &SweepRow| r.afd_max) as fn(&SweepRow) -> f64,
-        ),
-        ("AFM max", |r: &SweepRow| r.afm_max),
-    ] {
-        let mut series = Vec::new();
-        for (id, rows) in &groups {
-            let without_model: Vec<&str> = splits
-                .iter()
-                .zip(id)
-                .filter(|&(&k, _)| Some(k) != model)
-                .map(|(_, v)| *v)
-                .collect();
-            let colour = match colours.iter().position(|c| *c == without_model) {
-                Some(c) => c,
-                None => {
-                    colours.push(without_model);
-                    colours.len() - 1
+    for only in &panel_points {
+        for (quantity, pick) in [
+            (
+                "AFD max",
+                (|r: &SweepRow| r.afd_max) as fn(&SweepRow) -> f64,
+            ),
+            ("AFM max", |r: &SweepRow| r.afm_max),
+        ] {
+            let mut series = Vec::new();
+            for (_, rows) in &groups {
+                if only.is_some_and(|y| rows[0].y != y) {
+                    continue;
                 }
-            };
-            let dashed =
-                model.is_some_and(|m| splits.contains(&m) && table.value(rows[0], m) == "beam");
-            let mut points: Vec<(f64, f64)> = rows
-                .iter()
-                .map(|r| {
-                    (
-                        table.value(r, x).parse::<f64>().unwrap_or(f64::NAN),
-                        pick(r),
-                    )
-                })
-                .collect();
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let label = if splits.is_empty() {
-                y_label.to_string()
-            } else {
-                splits
+                let id: Vec<&str> = line_keys.iter().map(|&k| table.value(rows[0], k)).collect();
+                let colour_id: Vec<&str> = line_keys
                     .iter()
-                    .zip(id)
-                    .map(|(&k, v)| value_label(table.column_name(k), v))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            series.push(Series {
-                label,
-                points,
-                colour,
-                dashed,
+                    .zip(&id)
+                    .filter(|&(&k, _)| Some(k) != model)
+                    .map(|(_, v)| *v)
+                    .collect();
+                let colour = match colours.iter().position(|c| *c == colour_id) {
+                    Some(c) => c,
+                    None => {
+                        colours.push(colour_id);
+                        colours.len() - 1
+                    }
+                };
+                let dashed = model
+                    .is_some_and(|m| line_keys.contains(&m) && table.value(rows[0], m) == "beam");
+                let mut points: Vec<(f64, f64)> = rows
+                    .iter()
+                    .map(|r| {
+                        (
+                            table.value(r, x).parse::<f64>().unwrap_or(f64::NAN),
+                            pick(r),
+                        )
+                    })
+                    .collect();
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let label = if line_keys.is_empty() {
+                    quantity.to_string()
+                } else {
+                    line_keys
+                        .iter()
+                        .zip(&id)
+                        .map(|(&k, v)| value_label(table.column_name(k), v))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                series.push(Series {
+                    label,
+                    points,
+                    colour,
+                    dashed,
+                });
+            }
+            panels.push(Panel {
+                x_label: quantity_label(table.column_name(x)),
+                y_label: match only {
+                    Some(y) => format!("{quantity}, {}", value_label("y", y)),
+                    None => quantity.into(),
+                },
+                series,
+                reference: Some(1.0),
             });
         }
-        panels.push(Panel {
-            x_label: quantity_label(table.column_name(x)),
-            y_label: y_label.into(),
-            series,
-            reference: Some(1.0),
-        });
     }
     Ok(Figure {
         title: title.into(),
+        columns: if per_point { 2 } else { 1 },
         panels,
     })
 }

@@ -12,14 +12,14 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Width of the whole figure, px.
-const WIDTH: u32 = 960;
+/// Width of one panel with its legend, px.
+pub const PANEL_WIDTH: u32 = 960;
 /// Height of one panel, px.
 const PANEL_HEIGHT: u32 = 380;
 /// Height of the title band, px.
 const TITLE_HEIGHT: u32 = 44;
-/// Width of the legend beside each panel, px.
-const LEGEND_WIDTH: u32 = 270;
+/// Widest legend beside a panel, px; narrower when the labels are short.
+const LEGEND_WIDTH: u32 = 290;
 /// Stroke width of data lines; everything else is drawn 1 px wide.
 const DATA_STROKE: u32 = 2;
 /// The dash pattern of dashed series, px.
@@ -76,23 +76,26 @@ pub fn render(figure: &Figure) -> Result<String, PlotError> {
             return Err(fail(&format!("panel {} holds a non-finite value", p + 1)));
         }
     }
-    let height = TITLE_HEIGHT + PANEL_HEIGHT * figure.panels.len() as u32;
+    let columns = figure.columns.max(1);
+    let rows = figure.panels.len().div_ceil(columns);
+    let width = PANEL_WIDTH * columns as u32;
+    let height = TITLE_HEIGHT + PANEL_HEIGHT * rows as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&e))?;
         let (title, body) = root.split_vertically(TITLE_HEIGHT);
         title
             .draw(&Text::new(
                 figure.title.clone(),
-                (WIDTH as i32 / 2, 14),
+                (width as i32 / 2, 14),
                 ("sans-serif", 19)
                     .into_font()
                     .color(&BLACK)
                     .pos(Pos::new(HPos::Center, VPos::Top)),
             ))
             .map_err(|e| fail(&e))?;
-        let areas = body.split_evenly((figure.panels.len(), 1));
+        let areas = body.split_evenly((rows, columns));
         for (panel, area) in figure.panels.iter().zip(&areas) {
             draw_panel(panel, area).map_err(|e| fail(&e))?;
         }
@@ -105,7 +108,15 @@ fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let (plot, legend) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
+    // About 7 px per character of 13 px text, after a 40 px swatch.
+    let longest = panel
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let legend_width = (50 + 7 * longest as u32).clamp(150, LEGEND_WIDTH);
+    let (plot, legend) = area.split_horizontally(PANEL_WIDTH - legend_width);
     let (x_range, y_range) = ranges(panel);
     let mut chart = ChartBuilder::on(&plot)
         .margin_top(10)
