@@ -14,6 +14,13 @@ use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// A data point (x, y).
+type Point = (f64, f64);
+/// A data point and the pixel it was drawn at.
+type Drawn = (Point, Point);
+/// One line's data.
+type Curve = Vec<Point>;
+
 fn scratch(name: &str) -> PathBuf {
     scratch_dir("cli_plot").join(name)
 }
@@ -125,8 +132,8 @@ struct PixelMap {
 }
 
 impl PixelMap {
-    fn fit(pairs: &[((f64, f64), (f64, f64))]) -> Self {
-        let axis = |get: &dyn Fn(&((f64, f64), (f64, f64))) -> (f64, f64)| {
+    fn fit(pairs: &[Drawn]) -> Self {
+        let axis = |get: &dyn Fn(&Drawn) -> Point| {
             let lo = pairs
                 .iter()
                 .map(get)
@@ -194,12 +201,12 @@ fn spectra(
     rows: &[Vec<String>],
     x: &str,
     by: &[&str],
-) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64)>>) {
+) -> (Vec<Curve>, Vec<Curve>) {
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (xc, afd, afm) = (col(x), col("afd_max"), col("afm_max"));
     let by: Vec<usize> = by.iter().map(|b| col(b)).collect();
     let mut order: Vec<Vec<String>> = Vec::new();
-    let mut groups: BTreeMap<Vec<String>, (Vec<(f64, f64)>, Vec<(f64, f64)>)> = BTreeMap::new();
+    let mut groups: BTreeMap<Vec<String>, (Curve, Curve)> = BTreeMap::new();
     for row in rows {
         let id: Vec<String> = by.iter().map(|&k| row[k].clone()).collect();
         if !order.contains(&id) {
@@ -804,4 +811,47 @@ fn foxglove_layout_plots_channels_a_run_writes() {
     let mut defined: Vec<String> = panels.keys().cloned().collect();
     defined.sort();
     assert_eq!(ids, defined);
+}
+
+#[test]
+fn shipped_figures_are_the_rendered_paper_set() {
+    let mut configs: Vec<String> = std::fs::read_dir("configs/paper")
+        .unwrap()
+        .map(|e| e.unwrap().path().to_string_lossy().into_owned())
+        .filter(|p| p.ends_with(".toml"))
+        .collect();
+    configs.sort();
+    let folder = scratch("paper-set");
+    let _ = std::fs::remove_dir_all(&folder);
+    let mut args = vec!["plot".to_string()];
+    args.extend(configs.iter().cloned());
+    args.extend(["-o".into(), folder.to_string_lossy().into_owned()]);
+    ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let mut shipped: Vec<String> = std::fs::read_dir("docs/figures")
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".svg"))
+        .collect();
+    shipped.sort();
+    let expected: Vec<String> = configs
+        .iter()
+        .map(|c| {
+            format!(
+                "{}.svg",
+                Path::new(c).file_stem().unwrap().to_string_lossy()
+            )
+        })
+        .collect();
+    assert_eq!(
+        shipped, expected,
+        "docs/figures holds one SVG per paper config"
+    );
+    for name in &expected {
+        let fresh = std::fs::read(folder.join(name)).unwrap();
+        let old = std::fs::read(Path::new("docs/figures").join(name)).unwrap();
+        assert!(
+            fresh == old,
+            "docs/figures/{name} is stale: rerun `cargo run --release -- plot configs/paper/*.toml -o docs/figures`"
+        );
+    }
 }

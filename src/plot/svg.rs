@@ -95,9 +95,19 @@ pub fn render(figure: &Figure) -> Result<String, PlotError> {
                     .pos(Pos::new(HPos::Center, VPos::Top)),
             ))
             .map_err(|e| fail(&e))?;
+        // One legend width for all panels, so that their axes line up: about
+        // 7 px per character of 13 px text, after a 40 px swatch.
+        let longest = figure
+            .panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .map(|s| s.label.chars().count())
+            .max()
+            .unwrap_or(0);
+        let legend_width = (50 + 7 * longest as u32).clamp(150, LEGEND_WIDTH);
         let areas = body.split_evenly((rows, columns));
         for (panel, area) in figure.panels.iter().zip(&areas) {
-            draw_panel(panel, area).map_err(|e| fail(&e))?;
+            draw_panel(panel, legend_width, area).map_err(|e| fail(&e))?;
         }
         root.present().map_err(|e| fail(&e))?;
     }
@@ -106,16 +116,9 @@ pub fn render(figure: &Figure) -> Result<String, PlotError> {
 
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
+    legend_width: u32,
     area: &DrawingArea<DB, Shift>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    // About 7 px per character of 13 px text, after a 40 px swatch.
-    let longest = panel
-        .series
-        .iter()
-        .map(|s| s.label.chars().count())
-        .max()
-        .unwrap_or(0);
-    let legend_width = (50 + 7 * longest as u32).clamp(150, LEGEND_WIDTH);
     let (plot, legend) = area.split_horizontally(PANEL_WIDTH - legend_width);
     let (x_range, y_range) = ranges(panel);
     let mut chart = ChartBuilder::on(&plot)
@@ -133,7 +136,9 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 15))
         .label_style(("sans-serif", 13))
         .bold_line_style(RGBColor(215, 215, 215))
-        .light_line_style(RGBColor(240, 240, 240))
+        .light_line_style(RGBColor(238, 238, 238))
+        .x_max_light_lines(1)
+        .y_max_light_lines(1)
         .draw()?;
     if let Some(level) = panel.reference {
         chart.draw_series(std::iter::once(PathElement::new(
