@@ -57,8 +57,10 @@ Each INPUT is one of:
             innermost numeric one that varies, or --x), one line per output
             point and per value of every other varying key, as in Figs. 2-9.
             When bridge.model varies, the beam line is dashed in the colour
-            of its plate line (Figs. 6-7). When only the points vary, against
-            y/b: the transverse distribution of Figs. 17-18.
+            of its plate line (Figs. 6-7). Over ten lines and several
+            points, each point gets a row of panels, AFD beside AFM (Figs.
+            8-9). When only the points vary, against y/b: the transverse
+            distribution of Figs. 17-18.
   OUT.mcap  a `run` MCAP: R/(Mg) against the load position x/a on one panel,
             AFM (solid) and AFD (dashed) at each output point on another, as
             in Figs. 10-16.
