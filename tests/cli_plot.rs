@@ -563,6 +563,22 @@ fn several_inputs_go_to_a_folder_with_pngs() {
         folder.to_str().unwrap(),
     ]);
     assert_eq!(report.lines().count(), 2, "{report}");
+    // Again, into a new folder named with a trailing slash: the same bytes.
+    let again = scratch("figures-again");
+    let _ = std::fs::remove_dir_all(&again);
+    ok(&[
+        "plot",
+        "configs/paper/fig12.toml",
+        "--png",
+        "-o",
+        &format!("{}/", again.display()),
+    ]);
+    for name in ["fig12.svg", "fig12.png"] {
+        assert!(
+            std::fs::read(folder.join(name)).unwrap() == std::fs::read(again.join(name)).unwrap(),
+            "{name} differs between two runs"
+        );
+    }
     for stem in ["fig12", "fig18"] {
         let svg = std::fs::read_to_string(folder.join(format!("{stem}.svg"))).unwrap();
         let height: f64 = svg
@@ -681,6 +697,10 @@ fn unknown_and_empty_inputs_are_refused() {
     refused(
         &["configs/paper/fig11.toml", "--x", "y"],
         "--x y: applies to sweeps",
+    );
+    refused(
+        &["configs/paper/fig06.toml", "--x", "bridge.model"],
+        "--x bridge.model: its values are not all numbers",
     );
 }
 

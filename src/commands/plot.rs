@@ -40,7 +40,7 @@ pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
             args.inputs.len()
         )));
     }
-    let targets = targets(args)?;
+    let (targets, into_folder) = targets(args)?;
     // Every figure is drawn before any file is written.
     let mut drawn = Vec::with_capacity(args.inputs.len());
     for input in &args.inputs {
@@ -53,7 +53,7 @@ pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
         };
         drawn.push((figure, svg, png));
     }
-    if args.inputs.len() > 1 {
+    if into_folder {
         std::fs::create_dir_all(&args.output).map_err(|source| Error::Output {
             what: args.output.display().to_string(),
             source,
@@ -82,8 +82,8 @@ pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
     Ok(())
 }
 
-/// The SVG path of each input.
-fn targets(args: &PlotArgs) -> Result<Vec<PathBuf>, Error> {
+/// The SVG path of each input, and whether `-o` is a folder.
+fn targets(args: &PlotArgs) -> Result<(Vec<PathBuf>, bool), Error> {
     let stem_in = |folder: &Path, input: &Path| {
         let stem = input
             .file_stem()
@@ -105,11 +105,11 @@ fn targets(args: &PlotArgs) -> Result<Vec<PathBuf>, Error> {
                 output.display()
             )));
         }
-        return Ok(vec![output.clone()]);
+        return Ok((vec![output.clone()], false));
     }
     if output.exists() && !output.is_dir() {
         return Err(Error::Usage(format!(
-            "-o {}: with several inputs -o is a folder, and this is a file",
+            "-o {}: for several inputs (or with a trailing /) -o is a folder, and this is a file",
             output.display()
         )));
     }
@@ -124,7 +124,7 @@ fn targets(args: &PlotArgs) -> Result<Vec<PathBuf>, Error> {
             )));
         }
     }
-    Ok(targets)
+    Ok((targets, true))
 }
 
 /// Reads (or, for a config, computes) one input and lays out its figure.

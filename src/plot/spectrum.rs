@@ -339,3 +339,65 @@ fn list(keys: &[String]) -> String {
         keys.join(", ")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CSV: &str = "bridge.model,load.lane,load.speed_parameter,y,afd_max,afm_max
+plate,0.45,0.1,0,1.1,1.2
+plate,0.45,0.1,0.45,1.3,1.4
+plate,0.45,0.2,0,1.5,1.6
+plate,0.45,0.2,0.45,1.7,1.8
+beam,0.45,0.1,0,2.1,2.2
+beam,0.45,0.1,0.45,2.3,2.4
+beam,0.45,0.2,0,2.5,2.6
+beam,0.45,0.2,0.45,2.7,2.8
+";
+
+    #[test]
+    fn the_innermost_varying_number_is_the_axis() {
+        let table = SweepTable::parse(CSV, "t.csv").unwrap();
+        let f = figure(&table, None, "t").unwrap();
+        assert_eq!(f.panels[0].x_label, "speed parameter α");
+        let labels: Vec<&str> = f.panels[0]
+            .series
+            .iter()
+            .map(|s| s.label.as_str())
+            .collect();
+        // load.lane does not vary, so it splits nothing.
+        assert_eq!(
+            labels,
+            [
+                "plate, y/b 0",
+                "plate, y/b 0.45",
+                "beam, y/b 0",
+                "beam, y/b 0.45"
+            ]
+        );
+        assert_eq!(f.panels[1].series[3].points, [(0.1, 2.4), (0.2, 2.8)]);
+        let dashed: Vec<bool> = f.panels[0].series.iter().map(|s| s.dashed).collect();
+        assert_eq!(dashed, [false, false, true, true]);
+        assert_eq!(f.panels[0].series[0].colour, f.panels[0].series[2].colour);
+    }
+
+    #[test]
+    fn only_points_varying_gives_the_transverse_distribution() {
+        let text = "load.speed_parameter,y,afd_max,afm_max\n0.174,-0.5,2,2.1\n0.174,0,1,1.1\n0.174,0.5,3,3.1\n";
+        let table = SweepTable::parse(text, "t.csv").unwrap();
+        let f = figure(&table, None, "t").unwrap();
+        assert_eq!(f.panels[0].x_label, "y/b (midspan point)");
+        assert_eq!(f.panels[0].series.len(), 1);
+        assert_eq!(
+            f.panels[0].series[0].points,
+            [(-0.5, 2.0), (0.0, 1.0), (0.5, 3.0)]
+        );
+    }
+
+    #[test]
+    fn quoted_fields_and_ragged_rows() {
+        let text = "load.lane,y,afd_max,afm_max\n\"0.1\",0,1,1\n0.2,0,1\n";
+        let err = SweepTable::parse(text, "t.csv").unwrap_err().to_string();
+        assert!(err.starts_with("t.csv: not a bridgedyn sweep CSV: line 3"), "{err}");
+    }
+}

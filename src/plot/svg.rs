@@ -281,3 +281,67 @@ fn escape(text: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figure(points: Vec<(f64, f64)>) -> Figure {
+        Figure {
+            title: "t & <u>".into(),
+            columns: 1,
+            panels: vec![Panel {
+                x_label: "x".into(),
+                y_label: "y".into(),
+                series: vec![Series {
+                    label: "s".into(),
+                    points,
+                    colour: 0,
+                    dashed: true,
+                }],
+                reference: Some(1.0),
+            }],
+        }
+    }
+
+    #[test]
+    fn every_series_is_tagged_once() {
+        let svg = render(&figure(vec![(0.0, 1.0), (1.0, 2.0), (2.0, 0.5)])).unwrap();
+        assert_eq!(svg.matches("class=\"series\"").count(), 1);
+        assert_eq!(svg.matches("stroke-dasharray").count(), 1);
+        assert!(svg.contains("<title>s: max 2 at x = 1; min 0.5 at x = 2</title>"));
+        assert!(svg.contains("t &amp; &lt;u&gt;"), "the title is escaped");
+    }
+
+    #[test]
+    fn a_drawing_without_its_lines_is_refused() {
+        let f = figure(vec![(0.0, 1.0), (1.0, 2.0)]);
+        let plain = "<svg><polyline stroke-width=\"1\" points=\"0,0 1,1 \"/></svg>";
+        assert!(
+            tag_series(plain, &f)
+                .unwrap_err()
+                .contains("only 0 data lines")
+        );
+        let twice =
+            "<polyline stroke-width=\"2\" points=\"\"/><polyline stroke-width=\"2\" points=\"\"/>";
+        assert!(
+            tag_series(twice, &f)
+                .unwrap_err()
+                .contains("more data lines")
+        );
+    }
+
+    #[test]
+    fn degenerate_series_are_refused() {
+        assert!(render(&figure(vec![(0.0, 1.0)])).is_err());
+        assert!(render(&figure(vec![(0.0, 1.0), (1.0, f64::NAN)])).is_err());
+    }
+
+    #[test]
+    fn ranges_hold_the_data_and_the_reference() {
+        let f = figure(vec![(2.0, 1.5), (2.0, 3.0)]);
+        let (x, y) = ranges(&f.panels[0]);
+        assert_eq!(x, 1.5..2.5, "one x value gets a unit-wide axis");
+        assert!(y.start < 1.0 && y.end > 3.0);
+    }
+}
