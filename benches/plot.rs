@@ -1,5 +1,5 @@
 //! Drawing figures: the crowded Fig. 8 spectrum (36 lines of 19 points in six
-//! panels) and the Fig. 11 history (7 lines of about 200 points), from data
+//! panels) and the Fig. 11 history (7 lines of 169 points), from data
 //! in memory to SVG text, and the SVG rasterised to a 1920 px PNG.
 
 use bridgedyn::commands::{run as run_command, sweep as sweep_command};

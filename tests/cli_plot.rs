@@ -259,15 +259,31 @@ fn spectrum_figure_draws_every_point_of_the_sweep() {
     }
 }
 
-#[test]
-fn beam_and_plate_are_overlaid_in_one_colour() {
-    let csv = scratch("overlay.csv");
-    let svg = scratch("overlay.svg");
+/// Keeps the first of curves whose AFD and AFM data are identical: such
+/// lines would hide each other and are drawn once.
+fn drawn_once(afd: Vec<Curve>, afm: Vec<Curve>) -> (Vec<Curve>, Vec<Curve>) {
+    let mut kept: Vec<(Curve, Curve)> = Vec::new();
+    for pair in afd.into_iter().zip(afm) {
+        if !kept.contains(&pair) {
+            kept.push(pair);
+        }
+    }
+    kept.into_iter().unzip()
+}
+
+/// Sweeps fig06.toml over plate and beam and the speeds 0.10 to 0.20, with
+/// `points`, and plots the CSV.
+fn plate_and_beam(
+    name: &str,
+    points: &str,
+) -> (Vec<String>, Vec<Vec<String>>, Vec<Line>, Vec<String>) {
+    let csv = scratch(&format!("{name}.csv"));
+    let svg = scratch(&format!("{name}.svg"));
     ok(&[
         "sweep",
         "configs/paper/fig06.toml",
         "--set",
-        "output.points=[0.0, 0.45]",
+        &format!("output.points={points}"),
         "--grid",
         "bridge.model=plate,beam",
         "--grid",
@@ -277,29 +293,53 @@ fn beam_and_plate_are_overlaid_in_one_colour() {
     ]);
     ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
     let (header, rows) = read_csv(&csv);
+    let (lines, texts) = lines_of(&svg);
+    (header, rows, lines, texts)
+}
+
+#[test]
+fn beam_and_plate_are_overlaid_in_one_colour() {
+    let (header, rows, lines, texts) = plate_and_beam("overlay", "[0.45]");
+    let (afd, afm) = spectra(&header, &rows, "load.speed_parameter", &["bridge.model"]);
+    assert_figure(&lines, &[afd, afm]);
+    for panel in 0..2 {
+        let l: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
+        assert_eq!(
+            l.iter().map(|l| l.dashed).collect::<Vec<_>>(),
+            [false, true]
+        );
+        assert_eq!(
+            l[0].stroke, l[1].stroke,
+            "plate and beam of a case share a colour"
+        );
+    }
+    assert!(texts.iter().any(|t| t == "beam, y/b 0.45"), "{texts:?}");
+}
+
+#[test]
+fn identical_lines_are_drawn_once() {
+    let (header, rows, lines, texts) = plate_and_beam("identical", "[0.0, 0.45]");
+    // Beam theory does not see the point across the width: its two points'
+    // rows are identical, so the beam is one line.
+    let beam: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "beam").collect();
+    for pair in beam.chunks(2) {
+        assert_eq!(pair[0][3..5], pair[1][3..5], "beam rows at y/b 0 and 0.45");
+    }
     let (afd, afm) = spectra(
         &header,
         &rows,
         "load.speed_parameter",
         &["bridge.model", "y"],
     );
-    let (lines, texts) = lines_of(&svg);
+    assert_eq!(afd.len(), 4);
+    let (afd, afm) = drawn_once(afd, afm);
+    assert_eq!(afd.len(), 3);
     assert_figure(&lines, &[afd, afm]);
-    // Per panel: plate y 0, plate y 0.45, beam y 0, beam y 0.45.
-    for panel in 0..2 {
-        let l: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
-        assert_eq!(
-            l.iter().map(|l| l.dashed).collect::<Vec<_>>(),
-            [false, false, true, true]
-        );
-        assert_eq!(
-            l[0].stroke, l[2].stroke,
-            "plate and beam of a point share a colour"
-        );
-        assert_eq!(l[1].stroke, l[3].stroke);
-        assert_ne!(l[0].stroke, l[1].stroke);
-    }
-    assert!(texts.iter().any(|t| t == "beam, y/b 0.45"), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t == "beam, y/b 0 or 0.45"),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t == "plate, y/b 0.45"), "{texts:?}");
 }
 
 #[test]
@@ -665,7 +705,28 @@ fn unknown_and_empty_inputs_are_refused() {
             "one.csv",
             b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1.1,1.2\n",
         )],
-        "nothing to plot: no numeric column varies",
+        "nothing to plot: no column varies",
+    );
+    refused(
+        &[&write(
+            "huge.csv",
+            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1.7e308,1\n0.2,0,1,1\n",
+        )],
+        "holds the point (0.1, 1.7e308); bridgedyn draws finite values up to 1e300",
+    );
+    refused(
+        &[&write(
+            "twice.csv",
+            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1,1\n0.2,0,1,1\n0.1,-0,2,2\n",
+        )],
+        "lines 2 and 4 are the same case at load.speed_parameter = 0.1",
+    );
+    refused(
+        &[&write(
+            "comma.csv",
+            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1,1\n\"0,2\",0,1,1\n",
+        )],
+        "load.speed_parameter varies but `0,2` on line 3 is not a number",
     );
     refused(&[&write("empty.mcap", b"")], "not a bridgedyn run MCAP");
     refused(
@@ -700,8 +761,96 @@ fn unknown_and_empty_inputs_are_refused() {
     );
     refused(
         &["configs/paper/fig06.toml", "--x", "bridge.model"],
-        "--x bridge.model: its values are not all numbers",
+        "--x bridge.model: its values are not all numbers: `plate` on line 2",
     );
+    refused(
+        &["configs/paper/fig17.toml", "--x", "load.speed_parameter"],
+        "--x load.speed_parameter: it takes one value only (0.174)",
+    );
+}
+
+#[test]
+fn a_damaged_mcap_is_refused() {
+    let good = scratch("good.mcap");
+    ok(&[
+        "run",
+        "configs/paper/fig11.toml",
+        "-o",
+        good.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&good).unwrap();
+    // One flipped bit in every 997th byte of the file, one file each: the
+    // chunk and data-section checksums catch every one of them.
+    let damaged = scratch("damaged.mcap");
+    for at in (8..bytes.len() - 8).step_by(997) {
+        let mut copy = bytes.clone();
+        copy[at] ^= 0x10;
+        std::fs::write(&damaged, &copy).unwrap();
+        let out = bridgedyn()
+            .args(["plot", damaged.to_str().unwrap(), "-o"])
+            .arg(scratch("damaged.svg"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "byte {at}: {stderr}");
+        assert!(
+            stderr.contains("not a bridgedyn run MCAP"),
+            "byte {at}: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn titles_with_control_characters_still_make_xml() {
+    let svg = scratch("control.svg");
+    ok(&[
+        "plot",
+        "configs/paper/fig17.toml",
+        "--title",
+        "Fig. 17 \u{1} & <b>",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let (_, texts) = lines_of(&svg);
+    assert!(
+        texts.contains(&"Fig. 17 \u{FFFD} & <b>".to_string()),
+        "{texts:?}"
+    );
+}
+
+#[test]
+fn crowded_legends_say_what_they_leave_out() {
+    let mcap = scratch("many-points.mcap");
+    ok(&[
+        "run",
+        "configs/paper/fig17.toml",
+        "-o",
+        mcap.to_str().unwrap(),
+    ]);
+    let svg = scratch("many-points.svg");
+    let out = bridgedyn()
+        .args(["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(
+            "panel \"AF (midspan)\" has 42 lines: the legend lists 39 and the 20 colours repeat"
+        ),
+        "{stderr}"
+    );
+    let (lines, texts) = lines_of(&svg);
+    assert_eq!(lines.len(), 1 + 42, "every line is drawn");
+    assert!(
+        texts.contains(&"… and 3 more (hover a line)".to_string()),
+        "{texts:?}"
+    );
+    let legend = texts
+        .iter()
+        .filter(|t| t.starts_with("AFM, y/b") || t.starts_with("AFD, y/b"))
+        .count();
+    assert_eq!(legend, 39);
 }
 
 #[test]
@@ -745,6 +894,28 @@ fn bad_outputs_are_refused_before_any_work() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(!folder.join("fig11.svg").exists());
+    // When a later target cannot be written, the earlier ones are not either.
+    let folder = scratch("blocked");
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(folder.join("fig18.svg")).unwrap();
+    let out = bridgedyn()
+        .args([
+            "plot",
+            "configs/paper/fig17.toml",
+            "configs/paper/fig18.toml",
+            "--png",
+            "-o",
+        ])
+        .arg(&folder)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("fig18.svg: it is a folder"));
+    let left: Vec<_> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["fig18.svg"], "nothing written, no temporary files");
 }
 
 /// Follows a Foxglove message path such as `/midspan.points[2].afm` into a
@@ -778,6 +949,14 @@ fn foxglove_layout_plots_channels_a_run_writes() {
     let mut plotted = Vec::new();
     for (id, config) in panels {
         assert!(id.starts_with("Plot!"), "{id}");
+        // Without a custom x axis Foxglove ignores xAxisPath and plots
+        // against time.
+        assert_eq!(config["xAxisVal"], "custom", "{id}");
+        assert_eq!(config["xAxisPath"]["enabled"], true, "{id}");
+        for path in config["paths"].as_array().unwrap() {
+            assert_eq!(path["enabled"], true, "{id}");
+            assert_eq!(path["timestampMethod"], "receiveTime", "{id}");
+        }
         let x = config["xAxisPath"]["value"].as_str().unwrap();
         let ys: Vec<&str> = config["paths"]
             .as_array()

@@ -4,7 +4,7 @@
 use crate::Error;
 use crate::cli::PlotArgs;
 use crate::commands::{run as run_command, sweep as sweep_command};
-use crate::output::write_atomically;
+use crate::output::write_all_or_none;
 use crate::plot::history::{self, History};
 use crate::plot::spectrum::{self, SweepTable};
 use crate::plot::{Figure, PlotError, file_label, png, svg};
@@ -42,9 +42,16 @@ pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
     }
     let (targets, into_folder) = targets(args)?;
     // Every figure is drawn before any file is written.
+    let many = args.inputs.len() > 1;
     let mut drawn = Vec::with_capacity(args.inputs.len());
-    for input in &args.inputs {
+    for (k, input) in args.inputs.iter().enumerate() {
+        if many {
+            eprintln!("[{}/{}] {}", k + 1, args.inputs.len(), input.display());
+        }
         let figure = figure_of(input, args)?;
+        for note in svg::crowding(&figure) {
+            eprintln!("warning: {}: {note}", input.display());
+        }
         let svg = svg::render(&figure)?;
         let png = if args.png {
             Some(png::render(&svg)?)
@@ -59,13 +66,18 @@ pub fn run(args: &PlotArgs, out: &mut impl Write) -> Result<(), Error> {
             source,
         })?;
     }
-    for ((figure, svg, png), target) in drawn.iter().zip(&targets) {
-        write_atomically(target, |w| w.write_all(svg.as_bytes()))?;
-        let mut written = target.display().to_string();
+    let mut files: Vec<(PathBuf, &[u8])> = Vec::new();
+    for ((_, svg, png), target) in drawn.iter().zip(&targets) {
+        files.push((target.clone(), svg.as_bytes()));
         if let Some(png) = png {
-            let png_path = target.with_extension("png");
-            write_atomically(&png_path, |w| w.write_all(png))?;
-            written = format!("{written} and {}", png_path.display());
+            files.push((target.with_extension("png"), png));
+        }
+    }
+    write_all_or_none(&files)?;
+    for ((figure, _, png), target) in drawn.iter().zip(&targets) {
+        let mut written = target.display().to_string();
+        if png.is_some() {
+            written = format!("{written} and {}", target.with_extension("png").display());
         }
         let series: usize = figure.panels.iter().map(|p| p.series.len()).sum();
         writeln!(

@@ -50,12 +50,15 @@ impl History {
             kind: "run MCAP",
             reason,
         };
-        let stream = mcap::MessageStream::new(bytes).map_err(|e| not_ours(e.to_string()))?;
-        let mut history = History::default();
+        let (messages, title) =
+            read_messages(bytes).map_err(|e| not_ours(format!("cannot read it: {e}")))?;
+        let mut history = History {
+            title,
+            ..History::default()
+        };
         let mut topics = std::collections::BTreeSet::new();
-        for message in stream {
-            let message = message.map_err(|e| not_ours(e.to_string()))?;
-            let topic = message.channel.topic.as_str();
+        for message in &messages {
+            let topic = message.topic.as_str();
             topics.insert(topic.to_string());
             let decode_error = |e: serde_json::Error| {
                 not_ours(format!(
@@ -133,24 +136,74 @@ impl History {
                 value: "non-finite".into(),
             });
         }
-        history.title = title_of(bytes);
         Ok(history)
     }
 }
 
-/// The `title` in the `bridgedyn` metadata record, if any.
-fn title_of(bytes: &[u8]) -> Option<String> {
-    let summary = mcap::read::Summary::read(bytes).ok()??;
-    summary
-        .metadata_indexes
-        .iter()
-        .filter(|index| index.name == "bridgedyn")
-        .find_map(|index| {
-            mcap::read::metadata(bytes, index)
-                .ok()?
-                .metadata
-                .remove("title")
-        })
+/// One message of an MCAP file.
+struct RawMessage {
+    topic: String,
+    log_time: u64,
+    data: Vec<u8>,
+}
+
+/// Longest record (or decompressed chunk) accepted, so that a corrupted length
+/// is an error rather than an allocation of exabytes.
+const RECORD_LENGTH_LIMIT: usize = 256 << 20;
+
+/// Every message of the MCAP `bytes`, in file order, and the `title` of its
+/// `bridgedyn` metadata record. Chunk CRCs are checked before a chunk's
+/// records are read, and the data and summary sections' CRCs at their ends,
+/// so a damaged file is refused rather than plotted (mcap's sans-io
+/// `LinearReaderOptions`, docs.rs/mcap).
+fn read_messages(bytes: &[u8]) -> Result<(Vec<RawMessage>, Option<String>), String> {
+    use mcap::records::Record;
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    let options = LinearReaderOptions::default()
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_record_length_limit(RECORD_LENGTH_LIMIT);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    let mut topics = std::collections::HashMap::new();
+    let mut messages = Vec::new();
+    let mut title = None;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| e.to_string())? {
+            LinearReadEvent::ReadRequest(wanted) => {
+                let n = wanted.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { data, opcode } => {
+                match mcap::parse_record(opcode, data).map_err(|e| e.to_string())? {
+                    Record::Channel(channel) => {
+                        topics.insert(channel.id, channel.topic);
+                    }
+                    Record::Message { header, data } => {
+                        let topic = topics.get(&header.channel_id).ok_or_else(|| {
+                            format!(
+                                "a message on channel {} before its channel record",
+                                header.channel_id
+                            )
+                        })?;
+                        messages.push(RawMessage {
+                            topic: topic.clone(),
+                            log_time: header.log_time,
+                            data: data.into_owned(),
+                        });
+                    }
+                    Record::Metadata(mut metadata) if metadata.name == "bridgedyn" => {
+                        title = metadata.metadata.remove("title");
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    Ok((messages, title))
 }
 
 /// The history figure: R/(Mg) above, AFM and AFD per point below.

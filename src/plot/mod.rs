@@ -129,6 +129,13 @@ pub fn quantity_label(key: &str) -> String {
         "load.initial_oscillation" => "initial oscillation δ₃".into(),
         "load.lane" => "lane c/b".into(),
         "load.patch" => "patch e/a".into(),
+        "bridge.span" => "span a (bridge.span)".into(),
+        "bridge.width" => "width b (bridge.width)".into(),
+        "bridge.dx" => "rigidity Dx (bridge.dx)".into(),
+        "bridge.dy" => "rigidity Dy (bridge.dy)".into(),
+        "bridge.h" => "rigidity H (bridge.h)".into(),
+        "bridge.d1" => "rigidity D1 (bridge.d1)".into(),
+        "bridge.rho" => "mass per area ρ (bridge.rho)".into(),
         other => other.into(),
     }
 }

@@ -49,6 +49,8 @@ pub struct SweepRow {
     pub afd_max: f64,
     /// AFM_max at the point.
     pub afm_max: f64,
+    /// The row's line in the file (the header is line 1).
+    pub line: usize,
 }
 
 impl SweepTable {
@@ -122,6 +124,7 @@ impl SweepTable {
                 y: record[y].to_string(),
                 afd_max: number(afd)?,
                 afm_max: number(afm)?,
+                line,
             });
         }
         if rows.is_empty() {
@@ -151,8 +154,10 @@ impl SweepTable {
     fn varying(&self) -> Vec<usize> {
         (0..=self.keys.len())
             .filter(|&k| {
-                let first = self.value(&self.rows[0], k);
-                self.rows.iter().any(|r| self.value(r, k) != first)
+                let first = identity(self.value(&self.rows[0], k));
+                self.rows
+                    .iter()
+                    .any(|r| identity(self.value(r, k)) != first)
             })
             .collect()
     }
@@ -161,79 +166,115 @@ impl SweepTable {
         self.keys.get(key).map_or("y", String::as_str)
     }
 
-    fn is_numeric(&self, key: usize) -> bool {
+    /// The first value of column `key` that is not a finite number, and its
+    /// line.
+    fn first_non_number(&self, key: usize) -> Option<(usize, &str)> {
         self.rows
             .iter()
-            .all(|r| self.value(r, key).parse::<f64>().is_ok_and(f64::is_finite))
+            .map(|r| (r.line, self.value(r, key)))
+            .find(|(_, v)| !v.parse::<f64>().is_ok_and(f64::is_finite))
     }
 }
 
+/// What identifies a value: a number by its value (so `0`, `-0` and `0.0`
+/// are one point), anything else by its text.
+fn identity(text: &str) -> String {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => format!("{}", v + 0.0),
+        _ => text.trim_matches('"').to_string(),
+    }
+}
+
+/// One line to draw: the rows of one case (all keys but the axis fixed).
+struct Line<'a> {
+    /// The point of its panel, when each point has its own panels.
+    panel_point: Option<String>,
+    /// (key, values as written) for each key that tells lines apart; several
+    /// values when identical lines were merged.
+    parts: Vec<(usize, Vec<&'a str>)>,
+    /// Each merged line's own (key, value) parts, when the merged lines are
+    /// not every combination of the values in `parts`.
+    members: Vec<Vec<(usize, &'a str)>>,
+    rows: Vec<&'a SweepRow>,
+}
+
 /// Draws AFD_max and AFM_max of `table` against `x_key` (default: see the
-/// module documentation), one panel each.
+/// module documentation), one panel each, or one pair per point.
 pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Figure, PlotError> {
     let varying = table.varying();
-    let x = match x_key {
-        Some(name) => {
-            let k = (0..=table.keys.len())
-                .find(|&k| table.column_name(k) == name)
-                .ok_or_else(|| PlotError::BadAxis {
-                    key: name.into(),
-                    reason: format!(
-                        "not a column of the CSV; the swept keys are {} (and y)",
-                        list(&table.keys)
-                    ),
-                })?;
-            if !table.is_numeric(k) {
-                return Err(PlotError::BadAxis {
-                    key: name.into(),
-                    reason: "its values are not all numbers".into(),
-                });
-            }
-            k
-        }
-        None => default_axis(table, &varying)?,
-    };
-    // Series: the other varying columns (and the point, unless it is the axis).
+    let x = axis(table, &varying, x_key)?;
     let point = table.keys.len();
+    // Lines: the other varying columns (and the point, unless it is the axis).
     let mut splits: Vec<usize> = varying.iter().copied().filter(|&k| k != x).collect();
     if x != point && !splits.contains(&point) {
         splits.push(point);
     }
-    let mut groups: Vec<(Vec<&str>, Vec<&SweepRow>)> = Vec::new();
+    let mut groups: Vec<(Vec<String>, Vec<&SweepRow>)> = Vec::new();
     for row in &table.rows {
-        let id: Vec<&str> = splits.iter().map(|&k| table.value(row, k)).collect();
+        let id: Vec<String> = splits
+            .iter()
+            .map(|&k| identity(table.value(row, k)))
+            .collect();
         match groups.iter_mut().find(|(g, _)| *g == id) {
             Some((_, rows)) => rows.push(row),
             None => groups.push((id, vec![row])),
         }
     }
+    let x_of = |r: &SweepRow| table.value(r, x).parse::<f64>().unwrap_or(f64::NAN) + 0.0;
+    for (_, rows) in &mut groups {
+        rows.sort_by(|a, b| x_of(a).total_cmp(&x_of(b)));
+        if let Some(pair) = rows.windows(2).find(|w| x_of(w[0]) == x_of(w[1])) {
+            return Err(PlotError::NotOurs {
+                path: table.origin.clone(),
+                kind: "sweep CSV",
+                reason: format!(
+                    "lines {} and {} are the same case at {} = {}; one line cannot pass \
+                     through a point twice",
+                    pair[0].line,
+                    pair[1].line,
+                    table.column_name(x),
+                    table.value(pair[0], x)
+                ),
+            });
+        }
+    }
     // Crowded panels are split by point: a row per point, AFD | AFM.
-    let distinct_points = {
-        let mut ys: Vec<&str> = table.rows.iter().map(|r| r.y.as_str()).collect();
-        ys.sort_unstable();
-        ys.dedup();
-        ys.len()
-    };
-    let per_point = x != point && distinct_points > 1 && groups.len() > MAX_LINES_PER_PANEL;
+    let mut points: Vec<String> = Vec::new();
+    for r in &table.rows {
+        if !points.contains(&identity(&r.y)) {
+            points.push(identity(&r.y));
+        }
+    }
+    let per_point = x != point && points.len() > 1 && groups.len() > MAX_LINES_PER_PANEL;
     let line_keys: Vec<usize> = splits
         .iter()
         .copied()
         .filter(|&k| !(per_point && k == point))
         .collect();
-    let panel_points: Vec<Option<&str>> = if per_point {
-        let mut ys: Vec<&str> = Vec::new();
-        for r in &table.rows {
-            if !ys.contains(&r.y.as_str()) {
-                ys.push(&r.y);
-            }
-        }
-        ys.into_iter().map(Some).collect()
+    let model = table.keys.iter().position(|k| k == "bridge.model");
+    let lines = merge_identical(
+        groups
+            .iter()
+            .map(|(_, rows)| Line {
+                panel_point: per_point.then(|| identity(&rows[0].y)),
+                parts: line_keys
+                    .iter()
+                    .map(|&k| (k, vec![table.value(rows[0], k)]))
+                    .collect(),
+                members: Vec::new(),
+                rows: rows.clone(),
+            })
+            .collect(),
+        model,
+        &x_of,
+    );
+    let panel_points: Vec<Option<String>> = if per_point {
+        points.into_iter().map(Some).collect()
     } else {
         vec![None]
     };
-    let model = table.keys.iter().position(|k| k == "bridge.model");
-    // Lines that differ only in the model (or the point's panel) share a colour.
-    let mut colours: Vec<Vec<&str>> = Vec::new();
+    // Lines that differ only in the model share a colour, across panels too.
+    let mut colours: Vec<Vec<String>> = Vec::new();
     let mut panels = Vec::new();
     for only in &panel_points {
         for (quantity, pick) in [
@@ -244,16 +285,12 @@ pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Fi
             ("AFM max", |r: &SweepRow| r.afm_max),
         ] {
             let mut series = Vec::new();
-            for (_, rows) in &groups {
-                if only.is_some_and(|y| rows[0].y != y) {
-                    continue;
-                }
-                let id: Vec<&str> = line_keys.iter().map(|&k| table.value(rows[0], k)).collect();
-                let colour_id: Vec<&str> = line_keys
+            for line in lines.iter().filter(|l| l.panel_point == *only) {
+                let colour_id: Vec<String> = line
+                    .parts
                     .iter()
-                    .zip(&id)
-                    .filter(|&(&k, _)| Some(k) != model)
-                    .map(|(_, v)| *v)
+                    .filter(|(k, _)| Some(*k) != model)
+                    .map(|(_, v)| v.iter().map(|t| identity(t)).collect::<Vec<_>>().join("|"))
                     .collect();
                 let colour = match colours.iter().position(|c| *c == colour_id) {
                     Some(c) => c,
@@ -262,33 +299,12 @@ pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Fi
                         colours.len() - 1
                     }
                 };
-                let dashed = model
-                    .is_some_and(|m| line_keys.contains(&m) && table.value(rows[0], m) == "beam");
-                let mut points: Vec<(f64, f64)> = rows
-                    .iter()
-                    .map(|r| {
-                        (
-                            table.value(r, x).parse::<f64>().unwrap_or(f64::NAN),
-                            pick(r),
-                        )
-                    })
-                    .collect();
-                points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let label = if line_keys.is_empty() {
-                    quantity.to_string()
-                } else {
-                    line_keys
-                        .iter()
-                        .zip(&id)
-                        .map(|(&k, v)| value_label(table.column_name(k), v))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                };
                 series.push(Series {
-                    label,
-                    points,
+                    label: label_of(table, line, quantity),
+                    points: line.rows.iter().map(|r| (x_of(r), pick(r))).collect(),
                     colour,
-                    dashed,
+                    dashed: model
+                        .is_some_and(|m| line.parts.iter().any(|(k, v)| *k == m && v == &["beam"])),
                 });
             }
             panels.push(Panel {
@@ -309,27 +325,154 @@ pub fn figure(table: &SweepTable, x_key: Option<&str>, title: &str) -> Result<Fi
     })
 }
 
-/// The innermost numeric swept key that varies, else y when the points vary.
-fn default_axis(table: &SweepTable, varying: &[usize]) -> Result<usize, PlotError> {
+/// Merges lines of one panel and model whose points are identical, such as
+/// the beam's at every lane and point, or symmetric points under a
+/// concentric load: they would hide each other.
+fn merge_identical<'a>(
+    lines: Vec<Line<'a>>,
+    model: Option<usize>,
+    x_of: &dyn Fn(&SweepRow) -> f64,
+) -> Vec<Line<'a>> {
+    let curve = |l: &Line| -> Vec<[u64; 3]> {
+        l.rows
+            .iter()
+            .map(|r| [x_of(r).to_bits(), r.afd_max.to_bits(), r.afm_max.to_bits()])
+            .collect()
+    };
+    let model_of = |l: &Line| -> Option<String> {
+        l.parts
+            .iter()
+            .find(|(k, _)| Some(*k) == model)
+            .map(|(_, v)| v[0].to_string())
+    };
+    let mut merged: Vec<(Line, Vec<Line>)> = Vec::new();
+    for line in lines {
+        let twin = merged.iter_mut().find(|(first, _)| {
+            first.panel_point == line.panel_point
+                && model_of(first) == model_of(&line)
+                && curve(first) == curve(&line)
+        });
+        match twin {
+            Some((_, others)) => others.push(line),
+            None => merged.push((line, Vec::new())),
+        }
+    }
+    merged
+        .into_iter()
+        .map(|(mut first, others)| {
+            if others.is_empty() {
+                return first;
+            }
+            let own: Vec<Vec<(usize, &str)>> = std::iter::once(&first)
+                .chain(&others)
+                .map(|l| l.parts.iter().map(|(k, v)| (*k, v[0])).collect())
+                .collect();
+            for (index, (_, values)) in first.parts.iter_mut().enumerate() {
+                for other in &others {
+                    let v = other.parts[index].1[0];
+                    if !values.iter().any(|w| identity(w) == identity(v)) {
+                        values.push(v);
+                    }
+                }
+            }
+            let product: usize = first.parts.iter().map(|(_, v)| v.len()).product();
+            if product != others.len() + 1 {
+                first.members = own;
+            }
+            first
+        })
+        .collect()
+}
+
+/// The legend entry of a line: "beam, c/b 0.45, y/b 0"; merged lines list
+/// their values ("y/b -0.45 or 0.45"), or their labels joined by " = ".
+fn label_of(table: &SweepTable, line: &Line, quantity: &str) -> String {
+    let part = |k: usize, v: &str| value_label(table.column_name(k), v);
+    if line.parts.is_empty() {
+        quantity.to_string()
+    } else if !line.members.is_empty() {
+        line.members
+            .iter()
+            .map(|m| {
+                m.iter()
+                    .map(|&(k, v)| part(k, v))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .collect::<Vec<_>>()
+            .join(" = ")
+    } else {
+        line.parts
+            .iter()
+            .map(|(k, v)| part(*k, &v.join(" or ")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// The column on the horizontal axis: `--x`, or the innermost numeric swept
+/// key that varies, else y when the points vary.
+fn axis(table: &SweepTable, varying: &[usize], x_key: Option<&str>) -> Result<usize, PlotError> {
+    if let Some(name) = x_key {
+        let bad = |reason: String| PlotError::BadAxis {
+            key: name.into(),
+            reason,
+        };
+        let k = (0..=table.keys.len())
+            .find(|&k| table.column_name(k) == name)
+            .ok_or_else(|| {
+                bad(format!(
+                    "not a column of the CSV; the swept keys are {} (and y)",
+                    list(&table.keys)
+                ))
+            })?;
+        if let Some((line, value)) = table.first_non_number(k) {
+            return Err(bad(format!(
+                "its values are not all numbers: `{value}` on line {line}"
+            )));
+        }
+        if !varying.contains(&k) {
+            return Err(bad(format!(
+                "it takes one value only ({}), so nothing is drawn along it",
+                table.value(&table.rows[0], k)
+            )));
+        }
+        return Ok(k);
+    }
     let swept = varying
         .iter()
         .rev()
         .copied()
-        .find(|&k| k < table.keys.len() && table.is_numeric(k));
-    swept
-        .or_else(|| {
-            varying
-                .contains(&table.keys.len())
-                .then_some(table.keys.len())
-        })
-        .ok_or_else(|| PlotError::Empty {
+        .find(|&k| k < table.keys.len() && table.first_non_number(k).is_none());
+    let transverse = || {
+        varying
+            .contains(&table.keys.len())
+            .then_some(table.keys.len())
+    };
+    swept.or_else(transverse).ok_or_else(|| {
+        let not_numbers: Vec<String> = varying
+            .iter()
+            .filter_map(|&k| {
+                let (line, value) = table.first_non_number(k)?;
+                Some(format!(
+                    "{} varies but `{value}` on line {line} is not a number",
+                    table.column_name(k)
+                ))
+            })
+            .collect();
+        PlotError::Empty {
             path: table.origin.clone(),
-            reason: format!(
-                "no numeric column varies (swept keys: {}; one output point); plot a run's \
-                 MCAP for its history instead",
-                list(&table.keys)
-            ),
-        })
+            reason: if not_numbers.is_empty() {
+                format!(
+                    "no column varies (swept keys: {}; one output point); plot a run's MCAP \
+                     for its history instead",
+                    list(&table.keys)
+                )
+            } else {
+                format!("no numeric column varies: {}", not_numbers.join("; "))
+            },
+        }
+    })
 }
 
 fn list(keys: &[String]) -> String {
@@ -398,6 +541,9 @@ beam,0.45,0.2,0.45,2.7,2.8
     fn quoted_fields_and_ragged_rows() {
         let text = "load.lane,y,afd_max,afm_max\n\"0.1\",0,1,1\n0.2,0,1\n";
         let err = SweepTable::parse(text, "t.csv").unwrap_err().to_string();
-        assert!(err.starts_with("t.csv: not a bridgedyn sweep CSV: line 3"), "{err}");
+        assert!(
+            err.starts_with("t.csv: not a bridgedyn sweep CSV: line 3"),
+            "{err}"
+        );
     }
 }

@@ -22,6 +22,9 @@ const TITLE_HEIGHT: u32 = 44;
 const LEGEND_WIDTH: u32 = 290;
 /// Stroke width of data lines; everything else is drawn 1 px wide.
 const DATA_STROKE: u32 = 2;
+/// Larger magnitudes are refused: plotters' tick search does not end when an
+/// axis span overflows.
+const LARGEST_DRAWN: f64 = 1e300;
 /// The dash pattern of dashed series, px.
 const DASH: &str = "8 5";
 
@@ -67,15 +70,23 @@ pub fn render(figure: &Figure) -> Result<String, PlotError> {
                 s.points.len()
             )));
         }
-        if panel
+        let drawable = |v: f64| v.is_finite() && v.abs() <= LARGEST_DRAWN;
+        if let Some(s) = panel
             .series
             .iter()
-            .flat_map(|s| &s.points)
-            .any(|p| !p.0.is_finite() || !p.1.is_finite())
+            .find(|s| s.points.iter().any(|p| !drawable(p.0) || !drawable(p.1)))
         {
-            return Err(fail(&format!("panel {} holds a non-finite value", p + 1)));
+            let bad = s.points.iter().find(|p| !drawable(p.0) || !drawable(p.1));
+            return Err(fail(&format!(
+                "series \"{}\" of \"{}\" holds the point {:?}; bridgedyn draws finite values \
+                 up to {LARGEST_DRAWN:e} in magnitude",
+                s.label,
+                panel.y_label,
+                bad.copied().unwrap_or_default()
+            )));
         }
     }
+    let figure = &xml_safe(figure);
     let columns = figure.columns.max(1);
     let rows = figure.panels.len().div_ceil(columns);
     let width = PANEL_WIDTH * columns as u32;
@@ -128,9 +139,13 @@ fn draw_panel<DB: DrawingBackend>(
         .margin_bottom(6)
         .x_label_area_size(46)
         .y_label_area_size(64)
-        .build_cartesian_2d(x_range.clone(), y_range)?;
+        .build_cartesian_2d(x_range.clone(), y_range.clone())?;
+    let x_ticks = tick_format(&x_range);
+    let y_ticks = tick_format(&y_range);
     chart
         .configure_mesh()
+        .x_label_formatter(&x_ticks)
+        .y_label_formatter(&y_ticks)
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .axis_desc_style(("sans-serif", 15))
@@ -169,12 +184,71 @@ fn ranges(panel: &Panel) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
         y0 = y0.min(level);
         y1 = y1.max(level);
     }
-    if x1 <= x0 {
-        (x0, x1) = (x0 - 0.5, x0 + 0.5);
+    (x0, x1) = at_least_a_percent(x0, x1);
+    (y0, y1) = at_least_a_percent(y0, y1);
+    let pad = 0.05 * (y1 - y0);
+    (x0..x1, y0 - pad..y1 + pad)
+}
+
+/// Widens `[lo, hi]` about its centre to at least 1% of its magnitude (or
+/// of 1), so that a flat line gets readable ticks.
+fn at_least_a_percent(lo: f64, hi: f64) -> (f64, f64) {
+    let least = 0.01 * lo.abs().max(hi.abs()).max(1.0);
+    if hi - lo >= least {
+        return (lo, hi);
     }
-    let pad = 0.05 * (y1 - y0).max(1e-9 * y1.abs().max(1.0));
-    (y0, y1) = (y0 - pad, y1 + pad);
-    (x0..x1, y0..y1)
+    let centre = 0.5 * (lo + hi);
+    (centre - 0.5 * least, centre + 0.5 * least)
+}
+
+/// Tick labels with the decimals of the tick step, which plotters takes as
+/// the first of 1, 2, 5 × 10^k at or above a tenth of the span; in exponent
+/// form for magnitudes from 1e5, or below 1e-3.
+fn tick_format(range: &std::ops::Range<f64>) -> impl Fn(&f64) -> String {
+    let tenth = (range.end - range.start) / 10.0;
+    let decade = 10f64.powf(tenth.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= tenth)
+        .unwrap_or(10.0 * decade);
+    let magnitude = range.start.abs().max(range.end.abs());
+    let scientific = !(1e-3..1e5).contains(&magnitude);
+    let fixed = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
+    let mantissa = (magnitude.log10().floor() - step.log10().floor()).clamp(0.0, 8.0) as usize;
+    move |v: &f64| {
+        if *v == 0.0 {
+            "0".into()
+        } else if scientific {
+            format!("{v:.mantissa$e}")
+        } else {
+            format!("{v:.fixed$}")
+        }
+    }
+}
+
+/// The figure with every text stripped of characters XML 1.0 cannot hold
+/// (C0 controls but tab and newlines), each replaced by U+FFFD.
+fn xml_safe(figure: &Figure) -> Figure {
+    let clean = |text: &str| -> String {
+        text.chars()
+            .map(|c| match c {
+                '\t' | '\n' | '\r' => c,
+                c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => '\u{FFFD}',
+                c => c,
+            })
+            .collect()
+    };
+    let mut safe = figure.clone();
+    safe.title = clean(&safe.title);
+    for panel in &mut safe.panels {
+        panel.x_label = clean(&panel.x_label);
+        panel.y_label = clean(&panel.y_label);
+        for series in &mut panel.series {
+            series.label = clean(&series.label);
+        }
+    }
+    safe
 }
 
 fn colour(series: &Series) -> RGBColor {
@@ -185,15 +259,11 @@ fn draw_legend<DB: DrawingBackend>(
     series: &[Series],
     area: &DrawingArea<DB, Shift>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let top = 14;
-    let available = PANEL_HEIGHT as i32 - 2 * top;
-    let spacing = (available / series.len().max(1) as i32).clamp(9, 20);
+    let (top, spacing, rows) = legend_layout(series.len());
     let size = (spacing - 4).clamp(8, 13);
-    for (i, s) in series.iter().enumerate() {
+    let shown = if series.len() > rows { rows - 1 } else { rows };
+    for (i, s) in series.iter().take(shown).enumerate() {
         let y = top + i as i32 * spacing;
-        if y > PANEL_HEIGHT as i32 - top {
-            break;
-        }
         let style = colour(s).filled();
         // The swatch is made of rectangles, so the only wide polylines in the
         // file are the data.
@@ -216,7 +286,66 @@ fn draw_legend<DB: DrawingBackend>(
                 .pos(Pos::new(HPos::Left, VPos::Center)),
         ))?;
     }
+    if series.len() > shown {
+        area.draw(&Text::new(
+            format!("… and {} more (hover a line)", series.len() - shown),
+            (40, top + shown as i32 * spacing),
+            ("sans-serif", size)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
     Ok(())
+}
+
+/// The legend's first row, row spacing and number of rows, px.
+fn legend_layout(entries: usize) -> (i32, i32, usize) {
+    let top = 14;
+    let available = PANEL_HEIGHT as i32 - 2 * top;
+    let spacing = (available / entries.max(1) as i32).clamp(9, 20);
+    let rows = (available / spacing + 1) as usize;
+    (top, spacing, rows.min(entries.max(1)))
+}
+
+/// Why a figure may be hard to read: panels whose legend cannot list every
+/// line, or whose lines repeat colours.
+pub fn crowding(figure: &Figure) -> Vec<String> {
+    let mut notes = Vec::new();
+    for panel in &figure.panels {
+        let lines = panel.series.len();
+        let (_, _, rows) = legend_layout(lines);
+        let colours = {
+            let mut c: Vec<usize> = panel
+                .series
+                .iter()
+                .map(|s| s.colour % PALETTE.len())
+                .collect();
+            c.sort_unstable();
+            c.dedup();
+            c.len()
+        };
+        let distinct = {
+            let mut c: Vec<usize> = panel.series.iter().map(|s| s.colour).collect();
+            c.sort_unstable();
+            c.dedup();
+            c.len()
+        };
+        if lines > rows || distinct > colours {
+            notes.push(format!(
+                "panel \"{}\" has {lines} lines: the legend lists {}{}; plot fewer cases or \
+                 points",
+                panel.y_label,
+                if lines > rows { rows - 1 } else { lines },
+                if distinct > colours {
+                    format!(" and the {} colours repeat", PALETTE.len())
+                } else {
+                    String::new()
+                }
+            ));
+        }
+    }
+    notes
 }
 
 /// Marks each data polyline with its class, panel, dash and a `<title>`.
@@ -332,6 +461,21 @@ mod tests {
     }
 
     #[test]
+    fn ticks_have_the_decimals_of_their_step() {
+        let f = tick_format(&(0.06..0.2));
+        assert_eq!(
+            (f(&0.06), f(&0.1), f(&0.0)),
+            ("0.06".into(), "0.10".into(), "0".into())
+        );
+        let f = tick_format(&(0.95..1.9));
+        assert_eq!(f(&1.2000000000000002), "1.2");
+        let f = tick_format(&(5e8..8e8));
+        assert_eq!(f(&5.5e8), "5.5e8");
+        let f = tick_format(&(0.0..2e-4));
+        assert_eq!(f(&1e-4), "1.0e-4");
+    }
+
+    #[test]
     fn degenerate_series_are_refused() {
         assert!(render(&figure(vec![(0.0, 1.0)])).is_err());
         assert!(render(&figure(vec![(0.0, 1.0), (1.0, f64::NAN)])).is_err());
@@ -341,7 +485,16 @@ mod tests {
     fn ranges_hold_the_data_and_the_reference() {
         let f = figure(vec![(2.0, 1.5), (2.0, 3.0)]);
         let (x, y) = ranges(&f.panels[0]);
-        assert_eq!(x, 1.5..2.5, "one x value gets a unit-wide axis");
+        assert!(
+            (x.end - x.start - 0.02).abs() < 1e-12 && x.contains(&2.0),
+            "{x:?}: 1% of 2"
+        );
         assert!(y.start < 1.0 && y.end > 3.0);
+        let flat = figure(vec![(0.0, 1.0), (1.0, 1.0)]);
+        let (_, y) = ranges(&flat.panels[0]);
+        assert!(
+            y.end - y.start >= 0.01,
+            "{y:?}: a flat line at the reference level"
+        );
     }
 }
