@@ -4,8 +4,8 @@
 //! matched to the CSV or MCAP they were drawn from, read here independently
 //! of the plotting code: one line per series, as many vertices as data
 //! points, the extremes named in each line's `<title>` equal to the data's,
-//! and every vertex on the same affine pixel map as the panel's other lines,
-//! within the one-pixel rounding of the SVG backend.
+//! and every vertex where the panel's own tick labels put its value, within
+//! the one-pixel rounding of the SVG backend.
 
 mod common;
 
@@ -124,53 +124,100 @@ fn assert_draws(line: &Line, data: &[(f64, f64)], map: &PixelMap) {
     }
 }
 
-/// The affine data-to-pixel map of a panel, fitted through the vertices of
-/// its extreme data points.
+/// The affine data-to-pixel map of a panel's axes.
 struct PixelMap {
     x: (f64, f64),
     y: (f64, f64),
 }
 
 impl PixelMap {
-    fn fit(pairs: &[Drawn]) -> Self {
-        let axis = |get: &dyn Fn(&Drawn) -> Point| {
-            let lo = pairs
+    /// Fitted through the outermost tick labels of each axis: what a reader
+    /// of the figure would measure against. Every other tick must lie on it.
+    fn from_ticks(ticks: &Ticks) -> Self {
+        let axis = |marks: &[Point]| {
+            assert!(marks.len() >= 3, "an axis with {} tick labels", marks.len());
+            let lo = marks
                 .iter()
-                .map(get)
+                .copied()
                 .reduce(|a, b| if b.0 < a.0 { b } else { a })
                 .unwrap();
-            let hi = pairs
+            let hi = marks
                 .iter()
-                .map(get)
+                .copied()
                 .reduce(|a, b| if b.0 > a.0 { b } else { a })
                 .unwrap();
             let slope = (hi.1 - lo.1) / (hi.0 - lo.0);
-            (slope, lo.1 - slope * lo.0)
+            let map = (slope, lo.1 - slope * lo.0);
+            for &(value, pixel) in marks {
+                assert!(
+                    (map.0 * value + map.1 - pixel).abs() <= 1.0,
+                    "tick {value} at {pixel} is off its axis"
+                );
+            }
+            map
         };
         Self {
-            x: axis(&|p| (p.0.0, p.1.0)),
-            y: axis(&|p| (p.0.1, p.1.1)),
+            x: axis(&ticks.x),
+            y: axis(&ticks.y),
         }
     }
 
-    fn pixel(&self, x: f64, y: f64) -> (f64, f64) {
+    fn pixel(&self, x: f64, y: f64) -> Point {
         (self.x.0 * x + self.x.1, self.y.0 * y + self.y.1)
     }
 }
 
-/// Checks every panel of `lines` against `expected[panel][series]`.
-fn assert_figure(lines: &[Line], expected: &[Vec<Vec<(f64, f64)>>]) {
+/// A panel's numeric tick labels: (value, pixel) along x and along y.
+#[derive(Default)]
+struct Ticks {
+    x: Vec<Point>,
+    y: Vec<Point>,
+}
+
+/// The tick labels of each panel of the SVG at `path`. plotters writes a
+/// panel's axis labels before its data lines: y labels right-aligned at the
+/// tick's height, x labels centred under the tick.
+fn ticks_of(path: &Path) -> Vec<Ticks> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let mut panels: Vec<Ticks> = Vec::new();
+    let mut pending = Ticks::default();
+    for node in doc.descendants() {
+        if node.has_tag_name("polyline") {
+            if let Some(p) = node.attribute("data-panel") {
+                if p.parse::<usize>().unwrap() == panels.len() {
+                    panels.push(std::mem::take(&mut pending));
+                }
+            }
+            continue;
+        }
+        if !node.has_tag_name("text") || node.attribute("transform").is_some() {
+            continue;
+        }
+        let Some(value) = node.text().and_then(|t| t.trim().parse::<f64>().ok()) else {
+            continue;
+        };
+        let at = |name: &str| node.attribute(name).unwrap().parse::<f64>().unwrap();
+        match (node.attribute("text-anchor"), node.attribute("dy")) {
+            (Some("end"), _) => pending.y.push((value, at("y"))),
+            (Some("middle"), Some("0.76em")) => pending.x.push((value, at("x"))),
+            _ => {}
+        }
+    }
+    panels
+}
+
+/// Checks every panel of the SVG at `svg` (whose data lines are `lines`)
+/// against `expected[panel][series]`, on the map its tick labels give.
+fn assert_figure(svg: &Path, lines: &[Line], expected: &[Vec<Curve>]) {
     let total: usize = expected.iter().map(Vec::len).sum();
     assert_eq!(lines.len(), total, "data lines in the SVG");
+    let ticks = ticks_of(svg);
+    assert_eq!(ticks.len(), expected.len(), "panels with tick labels");
     for (panel, series) in expected.iter().enumerate() {
         let drawn: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
         assert_eq!(drawn.len(), series.len(), "lines in panel {panel}");
-        let pairs: Vec<_> = drawn
-            .iter()
-            .zip(series)
-            .flat_map(|(l, d)| d.iter().copied().zip(l.pixels.iter().copied()))
-            .collect();
-        let map = PixelMap::fit(&pairs);
+        let map = PixelMap::from_ticks(&ticks[panel]);
         assert!(map.x.0 > 0.0 && map.y.0 < 0.0, "x grows right, y up");
         for (line, data) in drawn.iter().zip(series) {
             assert_draws(line, data, &map);
@@ -247,7 +294,7 @@ fn spectrum_figure_draws_every_point_of_the_sweep() {
     assert_eq!(rows.len(), 15 * 3);
     let (afd, afm) = spectra(&header, &rows, "load.speed_parameter", &["y"]);
     let (lines, texts) = lines_of(&svg);
-    assert_figure(&lines, &[afd, afm]);
+    assert_figure(&svg, &lines, &[afd, afm]);
     for label in ["AFD max", "AFM max", "speed parameter α", "fig02.csv"] {
         assert!(texts.iter().any(|t| t == label), "no text `{label}`");
     }
@@ -276,7 +323,13 @@ fn drawn_once(afd: Vec<Curve>, afm: Vec<Curve>) -> (Vec<Curve>, Vec<Curve>) {
 fn plate_and_beam(
     name: &str,
     points: &str,
-) -> (Vec<String>, Vec<Vec<String>>, Vec<Line>, Vec<String>) {
+) -> (
+    Vec<String>,
+    Vec<Vec<String>>,
+    Vec<Line>,
+    Vec<String>,
+    PathBuf,
+) {
     let csv = scratch(&format!("{name}.csv"));
     let svg = scratch(&format!("{name}.svg"));
     ok(&[
@@ -294,14 +347,14 @@ fn plate_and_beam(
     ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
     let (header, rows) = read_csv(&csv);
     let (lines, texts) = lines_of(&svg);
-    (header, rows, lines, texts)
+    (header, rows, lines, texts, svg)
 }
 
 #[test]
 fn beam_and_plate_are_overlaid_in_one_colour() {
-    let (header, rows, lines, texts) = plate_and_beam("overlay", "[0.45]");
+    let (header, rows, lines, texts, svg) = plate_and_beam("overlay", "[0.45]");
     let (afd, afm) = spectra(&header, &rows, "load.speed_parameter", &["bridge.model"]);
-    assert_figure(&lines, &[afd, afm]);
+    assert_figure(&svg, &lines, &[afd, afm]);
     for panel in 0..2 {
         let l: Vec<&Line> = lines.iter().filter(|l| l.panel == panel).collect();
         assert_eq!(
@@ -318,7 +371,7 @@ fn beam_and_plate_are_overlaid_in_one_colour() {
 
 #[test]
 fn identical_lines_are_drawn_once() {
-    let (header, rows, lines, texts) = plate_and_beam("identical", "[0.0, 0.45]");
+    let (header, rows, lines, texts, svg) = plate_and_beam("identical", "[0.0, 0.45]");
     // Beam theory does not see the point across the width: its two points'
     // rows are identical, so the beam is one line.
     let beam: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "beam").collect();
@@ -334,7 +387,7 @@ fn identical_lines_are_drawn_once() {
     assert_eq!(afd.len(), 4);
     let (afd, afm) = drawn_once(afd, afm);
     assert_eq!(afd.len(), 3);
-    assert_figure(&lines, &[afd, afm]);
+    assert_figure(&svg, &lines, &[afd, afm]);
     assert!(
         texts.iter().any(|t| t == "beam, y/b 0 or 0.45"),
         "{texts:?}"
@@ -357,7 +410,7 @@ fn transverse_distribution_is_drawn_against_y() {
     assert_eq!(rows.len(), 21);
     let (afd, afm) = spectra(&header, &rows, "y", &[]);
     let (lines, texts) = lines_of(&svg);
-    assert_figure(&lines, &[afd, afm]);
+    assert_figure(&svg, &lines, &[afd, afm]);
     assert!(texts.iter().any(|t| t.starts_with("y/b")), "{texts:?}");
 }
 
@@ -392,7 +445,7 @@ fn an_axis_can_be_chosen() {
     );
     assert_eq!(afd.len(), 2 * 3);
     let (lines, texts) = lines_of(&svg);
-    assert_figure(&lines, &[afd, afm]);
+    assert_figure(&svg, &lines, &[afd, afm]);
     assert!(texts.iter().any(|t| t == "mass ratio δ₂"));
 }
 
@@ -426,7 +479,7 @@ fn crowded_spectra_get_a_row_of_panels_per_point() {
         }
     }
     let (lines, texts) = lines_of(&svg);
-    assert_figure(&lines, &expected);
+    assert_figure(&svg, &lines, &expected);
     for label in [
         "AFD max, y/b -0.45",
         "AFM max, y/b 0",
@@ -502,7 +555,7 @@ fn history_figure_draws_the_run_and_its_peaks() {
         }
     }
     let (lines, texts) = lines_of(&svg);
-    assert_figure(&lines, &[vec![force], afs]);
+    assert_figure(&svg, &lines, &[vec![force], afs]);
     // The drawn extremes are the run's peaks, found on the continuous solution.
     let peaks: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     assert_eq!(

@@ -201,11 +201,13 @@ fn at_least_a_percent(lo: f64, hi: f64) -> (f64, f64) {
     (centre - 0.5 * least, centre + 0.5 * least)
 }
 
-/// Tick labels with the decimals of the tick step, which plotters takes as
-/// the first of 1, 2, 5 × 10^k at or above a tenth of the span; in exponent
-/// form for magnitudes from 1e5, or below 1e-3.
+/// Tick labels with the decimals of a nice step (1, 2 or 5 × 10^k at or
+/// above a tenth of the span), or more where a tick needs them to be exact
+/// (plotters may choose a finer step); in exponent form for magnitudes from
+/// 1e5, or below 1e-3.
 fn tick_format(range: &std::ops::Range<f64>) -> impl Fn(&f64) -> String {
-    let tenth = (range.end - range.start) / 10.0;
+    let span = range.end - range.start;
+    let tenth = span / 10.0;
     let decade = 10f64.powf(tenth.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
@@ -215,15 +217,27 @@ fn tick_format(range: &std::ops::Range<f64>) -> impl Fn(&f64) -> String {
     let magnitude = range.start.abs().max(range.end.abs());
     let scientific = !(1e-3..1e5).contains(&magnitude);
     let fixed = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
-    let mantissa = (magnitude.log10().floor() - step.log10().floor()).clamp(0.0, 8.0) as usize;
+    let mantissa = (magnitude.log10().floor() - step.log10().floor()).clamp(0.0, 12.0) as usize;
+    let exact = move |text: &str, v: f64| {
+        text.parse::<f64>()
+            .is_ok_and(|t| (t - v).abs() <= 1e-9 * span)
+    };
     move |v: &f64| {
         if *v == 0.0 {
-            "0".into()
-        } else if scientific {
-            format!("{v:.mantissa$e}")
-        } else {
-            format!("{v:.fixed$}")
+            return "0".into();
         }
+        let write = |digits: usize| {
+            if scientific {
+                format!("{v:.digits$e}")
+            } else {
+                format!("{v:.digits$}")
+            }
+        };
+        let least = if scientific { mantissa } else { fixed };
+        (least..=16)
+            .map(write)
+            .find(|text| exact(text, *v))
+            .unwrap_or_else(|| write(16))
     }
 }
 
@@ -469,6 +483,9 @@ mod tests {
         );
         let f = tick_format(&(0.95..1.9));
         assert_eq!(f(&1.2000000000000002), "1.2");
+        // A finer step than the nice one still gets exact labels.
+        let f = tick_format(&(0.9..6.3));
+        assert_eq!((f(&2.0), f(&2.5)), ("2".into(), "2.5".into()));
         let f = tick_format(&(5e8..8e8));
         assert_eq!(f(&5.5e8), "5.5e8");
         let f = tick_format(&(0.0..2e-4));
