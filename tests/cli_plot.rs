@@ -16,8 +16,6 @@ use std::path::{Path, PathBuf};
 
 /// A data point (x, y).
 type Point = (f64, f64);
-/// A data point and the pixel it was drawn at.
-type Drawn = (Point, Point);
 /// One line's data.
 type Curve = Vec<Point>;
 
@@ -184,10 +182,10 @@ fn ticks_of(path: &Path) -> Vec<Ticks> {
     let mut pending = Ticks::default();
     for node in doc.descendants() {
         if node.has_tag_name("polyline") {
-            if let Some(p) = node.attribute("data-panel") {
-                if p.parse::<usize>().unwrap() == panels.len() {
-                    panels.push(std::mem::take(&mut pending));
-                }
+            if let Some(p) = node.attribute("data-panel")
+                && p.parse::<usize>().unwrap() == panels.len()
+            {
+                panels.push(std::mem::take(&mut pending));
             }
             continue;
         }
