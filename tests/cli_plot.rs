@@ -316,18 +316,18 @@ fn drawn_once(afd: Vec<Curve>, afm: Vec<Curve>) -> (Vec<Curve>, Vec<Curve>) {
     kept.into_iter().unzip()
 }
 
+/// A sweep CSV and the figure drawn from it.
+struct Plotted {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+    lines: Vec<Line>,
+    texts: Vec<String>,
+    svg: PathBuf,
+}
+
 /// Sweeps fig06.toml over plate and beam and the speeds 0.10 to 0.20, with
 /// `points`, and plots the CSV.
-fn plate_and_beam(
-    name: &str,
-    points: &str,
-) -> (
-    Vec<String>,
-    Vec<Vec<String>>,
-    Vec<Line>,
-    Vec<String>,
-    PathBuf,
-) {
+fn plate_and_beam(name: &str, points: &str) -> Plotted {
     let csv = scratch(&format!("{name}.csv"));
     let svg = scratch(&format!("{name}.svg"));
     ok(&[
@@ -345,12 +345,24 @@ fn plate_and_beam(
     ok(&["plot", csv.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
     let (header, rows) = read_csv(&csv);
     let (lines, texts) = lines_of(&svg);
-    (header, rows, lines, texts, svg)
+    Plotted {
+        header,
+        rows,
+        lines,
+        texts,
+        svg,
+    }
 }
 
 #[test]
 fn beam_and_plate_are_overlaid_in_one_colour() {
-    let (header, rows, lines, texts, svg) = plate_and_beam("overlay", "[0.45]");
+    let Plotted {
+        header,
+        rows,
+        lines,
+        texts,
+        svg,
+    } = plate_and_beam("overlay", "[0.45]");
     let (afd, afm) = spectra(&header, &rows, "load.speed_parameter", &["bridge.model"]);
     assert_figure(&svg, &lines, &[afd, afm]);
     for panel in 0..2 {
@@ -369,7 +381,13 @@ fn beam_and_plate_are_overlaid_in_one_colour() {
 
 #[test]
 fn identical_lines_are_drawn_once() {
-    let (header, rows, lines, texts, svg) = plate_and_beam("identical", "[0.0, 0.45]");
+    let Plotted {
+        header,
+        rows,
+        lines,
+        texts,
+        svg,
+    } = plate_and_beam("identical", "[0.0, 0.45]");
     // Beam theory does not see the point across the width: its two points'
     // rows are identical, so the beam is one line.
     let beam: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "beam").collect();
