@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{bridgedyn, json_array, scratch_dir};
+use common::{bridgedyn, json_array, ok, scratch_dir};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -63,12 +63,7 @@ fn json_has_the_contract_fields_and_table2() {
 
 #[test]
 fn table_prints_table2_values() {
-    let out = bridgedyn()
-        .args(["modes", "configs/beam-and-slab.toml"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&["modes", "configs/beam-and-slab.toml"]);
     for hz in ["10.34", "12.09", "18.99", "33.89"] {
         assert!(text.contains(hz), "{hz} not in\n{text}");
     }
@@ -115,24 +110,15 @@ fn harmonics_merge_by_frequency() {
 
 #[test]
 fn verify_reports_agreement() {
-    let out = bridgedyn()
-        .args([
-            "modes",
-            "configs/slab.toml",
-            "--verify",
-            "--set",
-            "bridge.d1=1.875e6",
-            "--set",
-            "solver.m=[1,2,3]",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&[
+        "modes",
+        "configs/slab.toml",
+        "--verify",
+        "--set",
+        "bridge.d1=1.875e6",
+        "--set",
+        "solver.m=[1,2,3]",
+    ]);
     assert!(text.contains("Rayleigh-Ritz check agrees"), "{text}");
     let modes = modes_json(&["configs/slab.toml", "--verify"]);
     for mode in &modes {

@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{bridgedyn, scratch_dir};
+use common::{bridgedyn, ok, scratch_dir, succeeded};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,17 +21,6 @@ type Curve = Vec<Point>;
 
 fn scratch(name: &str) -> PathBuf {
     scratch_dir("cli_plot").join(name)
-}
-
-/// Runs `bridgedyn ARGS...` and asserts success.
-fn ok(args: &[&str]) -> String {
-    let out = bridgedyn().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "bridgedyn {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
 }
 
 /// One data line of a figure.
@@ -897,11 +886,8 @@ fn crowded_legends_say_what_they_leave_out() {
         mcap.to_str().unwrap(),
     ]);
     let svg = scratch("many-points.svg");
-    let out = bridgedyn()
-        .args(["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
+    let out =
+        succeeded(bridgedyn().args(["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()]));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains(

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bridgedyn, json_doc, scratch_dir};
+use common::{bridgedyn, json_doc, scratch_dir, succeeded};
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::Command;
@@ -25,22 +25,17 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn run_case(extra: &[&str], mcap: &std::path::Path, summary: &std::path::Path) {
-    let out = bridgedyn()
-        .args(["run", "configs/beam-and-slab.toml"])
-        .args(FIG11)
-        .args(extra)
-        .args([
-            "-o",
-            mcap.to_str().unwrap(),
-            "--summary",
-            summary.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeded(
+        bridgedyn()
+            .args(["run", "configs/beam-and-slab.toml"])
+            .args(FIG11)
+            .args(extra)
+            .args([
+                "-o",
+                mcap.to_str().unwrap(),
+                "--summary",
+                summary.to_str().unwrap(),
+            ]),
     );
 }
 
@@ -203,13 +198,12 @@ fn vehicle_errors_are_named() {
 
 #[test]
 fn contact_loss_is_warned_once_and_reported() {
-    let out = bridgedyn()
-        .args(["run", "configs/beam-and-slab.toml"])
-        .args(FIG11)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(out.status.success());
+    let out = succeeded(
+        bridgedyn()
+            .args(["run", "configs/beam-and-slab.toml"])
+            .args(FIG11)
+            .arg("--json"),
+    );
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.matches("warning:").count(), 1, "{err}");
     let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -237,15 +231,7 @@ fn paper_history_configs_run() {
         if !history.iter().any(|h| name == format!("{h}.toml")) {
             continue;
         }
-        let out = bridgedyn()
-            .args(["run", path.to_str().unwrap(), "--json"])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let out = succeeded(bridgedyn().args(["run", path.to_str().unwrap(), "--json"]));
         let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
         let force = &summary["interaction_force"];
         assert!(

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bridgedyn, json_array, scratch_dir};
+use common::{bridgedyn, json_array, ok, scratch_dir};
 use plate_modes::ritz::gauss_legendre;
 use serde_json::Value;
 use std::path::PathBuf;
@@ -67,23 +67,18 @@ fn line_csv_integrates_to_the_beam_moment() {
             .join(",")
     );
     let csv = scratch("equilibrium.csv");
-    let out = bridgedyn()
-        .args([
-            "statics",
-            "configs/beam-and-slab.toml",
-            "--set",
-            "load.lane=0.3",
-            "--set",
-            &list,
-        ])
-        .args(["--line", csv.to_str().unwrap(), "--line-samples", "3"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&[
+        "statics",
+        "configs/beam-and-slab.toml",
+        "--set",
+        "load.lane=0.3",
+        "--set",
+        &list,
+        "--line",
+        csv.to_str().unwrap(),
+        "--line-samples",
+        "3",
+    ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("x,y,delta_d,delta_m,delta_my"));
@@ -136,12 +131,7 @@ fn mirrored_lanes_give_mirrored_extremes() {
 
 #[test]
 fn table_names_its_columns() {
-    let out = bridgedyn()
-        .args(["statics", "configs/slab.toml"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = ok(&["statics", "configs/slab.toml"]);
     assert!(
         text.contains("delta_D") && text.contains("delta_M") && text.contains("lane c/b = 0"),
         "{text}"

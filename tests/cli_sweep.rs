@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bridgedyn, scratch_dir};
+use common::{bridgedyn, ok, scratch_dir, succeeded};
 use serde_json::Value;
 use std::path::PathBuf;
 
@@ -12,16 +12,11 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn sweep(args: &[&str], csv: &std::path::Path) -> String {
-    let out = bridgedyn()
-        .args(["sweep", "configs/paper/fig11.toml"])
-        .args(args)
-        .args(["-o", csv.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeded(
+        bridgedyn()
+            .args(["sweep", "configs/paper/fig11.toml"])
+            .args(args)
+            .args(["-o", csv.to_str().unwrap()]),
     );
     std::fs::read_to_string(csv).unwrap()
 }
@@ -161,20 +156,12 @@ fn paper_spectrum_configs_sweep() {
     ];
     for (name, rows) in expected {
         let csv = scratch(&format!("{name}.csv"));
-        let out = bridgedyn()
-            .args([
-                "sweep",
-                &format!("configs/paper/{name}.toml"),
-                "-o",
-                csv.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        ok(&[
+            "sweep",
+            &format!("configs/paper/{name}.toml"),
+            "-o",
+            csv.to_str().unwrap(),
+        ]);
         assert_eq!(
             std::fs::read_to_string(&csv).unwrap().lines().count(),
             rows + 1,

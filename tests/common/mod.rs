@@ -4,6 +4,7 @@
 use assert_cmd::Command;
 use serde_json::Value;
 use std::path::PathBuf;
+use std::process::Output;
 
 /// The `bridgedyn` binary, run from the repository root.
 pub fn bridgedyn() -> Command {
@@ -12,20 +13,27 @@ pub fn bridgedyn() -> Command {
     cmd
 }
 
+/// Runs `command`, asserts that it succeeded (showing the command and its
+/// stderr if not), and returns its output.
+pub fn succeeded(command: &mut Command) -> Output {
+    let out = command.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{command:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Runs `bridgedyn ARGS...`, asserts success, and returns its stdout.
+pub fn ok(args: &[&str]) -> String {
+    String::from_utf8(succeeded(bridgedyn().args(args)).stdout).unwrap()
+}
+
 /// Runs `bridgedyn VERB ARGS... --json`, asserts success, and returns the
 /// parsed document.
 pub fn json_doc(verb: &str, args: &[&str]) -> Value {
-    let out = bridgedyn()
-        .arg(verb)
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeded(bridgedyn().arg(verb).args(args).arg("--json"));
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
