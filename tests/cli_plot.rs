@@ -729,68 +729,67 @@ fn refused(args: &[&str], needle: &str) {
 
 #[test]
 fn unknown_and_empty_inputs_are_refused() {
-    let write = |name: &str, bytes: &[u8]| {
-        let p = scratch(name);
-        std::fs::write(&p, bytes).unwrap();
-        p.to_str().unwrap().to_string()
-    };
-    refused(&[&write("notes.txt", b"hello")], "cannot tell what to plot");
-    refused(&[&scratch("missing.csv").to_string_lossy()], "cannot read");
-    refused(
-        &[&write("empty.csv", b"")],
-        "nothing to plot: the file is empty",
-    );
-    refused(
-        &[&write("header.csv", b"load.speed_parameter,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost\n")],
-        "nothing to plot: the CSV has a header but no rows",
-    );
-    refused(
-        &[&write(
+    const SWEEP_HEADER: &str = "load.speed_parameter,y,afd_max,afm_max";
+    let files: [(&str, Vec<u8>, &str); 12] = [
+        ("notes.txt", b"hello".to_vec(), "cannot tell what to plot"),
+        (
+            "empty.csv",
+            Vec::new(),
+            "nothing to plot: the file is empty",
+        ),
+        (
+            "header.csv",
+            format!("{SWEEP_HEADER},x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost\n")
+                .into_bytes(),
+            "nothing to plot: the CSV has a header but no rows",
+        ),
+        (
             "line.csv",
-            b"x,y,delta_d,delta_m,delta_my\n0,0,0,0,0\n",
-        )],
-        "not a bridgedyn sweep CSV: no `afd_max` column",
-    );
-    refused(
-        &[&write(
+            b"x,y,delta_d,delta_m,delta_my\n0,0,0,0,0\n".to_vec(),
+            "not a bridgedyn sweep CSV: no `afd_max` column",
+        ),
+        (
             "nan.csv",
-            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,NaN,1\n0.2,0,1,1\n",
-        )],
-        "line 2, column `afd_max`: `NaN` is not a finite number",
-    );
-    refused(
-        &[&write(
+            format!("{SWEEP_HEADER}\n0.1,0,NaN,1\n0.2,0,1,1\n").into_bytes(),
+            "line 2, column `afd_max`: `NaN` is not a finite number",
+        ),
+        (
             "one.csv",
-            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1.1,1.2\n",
-        )],
-        "nothing to plot: no column varies",
-    );
-    refused(
-        &[&write(
+            format!("{SWEEP_HEADER}\n0.1,0,1.1,1.2\n").into_bytes(),
+            "nothing to plot: no column varies",
+        ),
+        (
             "huge.csv",
-            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1.7e308,1\n0.2,0,1,1\n",
-        )],
-        "holds the point (0.1, 1.7e308); bridgedyn draws finite values up to 1e300",
-    );
-    refused(
-        &[&write(
+            format!("{SWEEP_HEADER}\n0.1,0,1.7e308,1\n0.2,0,1,1\n").into_bytes(),
+            "holds the point (0.1, 1.7e308); bridgedyn draws finite values up to 1e300",
+        ),
+        (
             "twice.csv",
-            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1,1\n0.2,0,1,1\n0.1,-0,2,2\n",
-        )],
-        "lines 2 and 4 are the same case at load.speed_parameter = 0.1",
-    );
-    refused(
-        &[&write(
+            format!("{SWEEP_HEADER}\n0.1,0,1,1\n0.2,0,1,1\n0.1,-0,2,2\n").into_bytes(),
+            "lines 2 and 4 are the same case at load.speed_parameter = 0.1",
+        ),
+        (
             "comma.csv",
-            b"load.speed_parameter,y,afd_max,afm_max\n0.1,0,1,1\n\"0,2\",0,1,1\n",
-        )],
-        "load.speed_parameter varies but `0,2` on line 3 is not a number",
-    );
-    refused(&[&write("empty.mcap", b"")], "not a bridgedyn run MCAP");
-    refused(
-        &[&write("garbage.mcap", b"\x89MCAP0\r\nnot really")],
-        "not a bridgedyn run MCAP",
-    );
+            format!("{SWEEP_HEADER}\n0.1,0,1,1\n\"0,2\",0,1,1\n").into_bytes(),
+            "load.speed_parameter varies but `0,2` on line 3 is not a number",
+        ),
+        ("empty.mcap", Vec::new(), "not a bridgedyn run MCAP"),
+        (
+            "garbage.mcap",
+            b"\x89MCAP0\r\nnot really".to_vec(),
+            "not a bridgedyn run MCAP",
+        ),
+        ("missing.csv", Vec::new(), "cannot read"),
+    ];
+    for (name, bytes, needle) in &files {
+        let path = scratch(name);
+        if *name == "missing.csv" {
+            let _ = std::fs::remove_file(&path);
+        } else {
+            std::fs::write(&path, bytes).unwrap();
+        }
+        refused(&[path.to_str().unwrap()], needle);
+    }
     // A sweep's /spectrum MCAP is not a run.
     let spectrum = scratch("spectrum.mcap");
     ok(&[
@@ -805,26 +804,31 @@ fn unknown_and_empty_inputs_are_refused() {
         &[spectrum.to_str().unwrap()],
         "no /vehicle messages (topics: /spectrum); a sweep's /spectrum MCAP is plotted from the sweep's CSV",
     );
-    refused(
-        &["configs/paper/fig11.toml", "--set", "load.mass_ratio=-1"],
-        "load.mass_ratio",
-    );
-    refused(
-        &["configs/paper/fig03.toml", "--x", "load.lane"],
-        "--x load.lane: not a column",
-    );
-    refused(
-        &["configs/paper/fig11.toml", "--x", "y"],
-        "--x y: applies to sweeps",
-    );
-    refused(
-        &["configs/paper/fig06.toml", "--x", "bridge.model"],
-        "--x bridge.model: its values are not all numbers: `plate` on line 2",
-    );
-    refused(
-        &["configs/paper/fig17.toml", "--x", "load.speed_parameter"],
-        "--x load.speed_parameter: it takes one value only (0.174)",
-    );
+    let options: [(&[&str], &str); 5] = [
+        (
+            &["configs/paper/fig11.toml", "--set", "load.mass_ratio=-1"],
+            "load.mass_ratio",
+        ),
+        (
+            &["configs/paper/fig03.toml", "--x", "load.lane"],
+            "--x load.lane: not a column",
+        ),
+        (
+            &["configs/paper/fig11.toml", "--x", "y"],
+            "--x y: applies to sweeps",
+        ),
+        (
+            &["configs/paper/fig06.toml", "--x", "bridge.model"],
+            "--x bridge.model: its values are not all numbers: `plate` on line 2",
+        ),
+        (
+            &["configs/paper/fig17.toml", "--x", "load.speed_parameter"],
+            "--x load.speed_parameter: it takes one value only (0.174)",
+        ),
+    ];
+    for (args, needle) in options {
+        refused(args, needle);
+    }
 }
 
 #[test]
