@@ -118,43 +118,47 @@ pub enum PlotError {
     Render { what: String, reason: String },
 }
 
+/// Config keys and CSV columns the paper names: (key, axis label, legend
+/// symbol). An empty symbol shows the value alone ("beam").
+const QUANTITIES: [(&str, &str, &str); 15] = [
+    ("y", "y/b (midspan point)", "y/b"),
+    ("load.speed_parameter", "speed parameter α", "α"),
+    ("load.frequency_ratio", "frequency ratio δ₁", "δ₁"),
+    ("load.mass_ratio", "mass ratio δ₂", "δ₂"),
+    ("load.initial_oscillation", "initial oscillation δ₃", "δ₃"),
+    ("load.lane", "lane c/b", "c/b"),
+    ("load.patch", "patch e/a", "e/a"),
+    ("bridge.model", "bridge.model", ""),
+    ("bridge.span", "span a (bridge.span)", "bridge.span"),
+    ("bridge.width", "width b (bridge.width)", "bridge.width"),
+    ("bridge.dx", "rigidity Dx (bridge.dx)", "bridge.dx"),
+    ("bridge.dy", "rigidity Dy (bridge.dy)", "bridge.dy"),
+    ("bridge.h", "rigidity H (bridge.h)", "bridge.h"),
+    ("bridge.d1", "rigidity D1 (bridge.d1)", "bridge.d1"),
+    ("bridge.rho", "mass per area ρ (bridge.rho)", "bridge.rho"),
+];
+
+fn quantity(key: &str) -> (&str, &str) {
+    QUANTITIES
+        .iter()
+        .find(|q| q.0 == key)
+        .map_or((key, key), |q| (q.1, q.2))
+}
+
 /// The axis label of a config key or CSV column: the paper's quantity and
 /// symbol where there is one, else the key itself.
 pub fn quantity_label(key: &str) -> String {
-    match key {
-        "y" => "y/b (midspan point)".into(),
-        "load.speed_parameter" => "speed parameter α".into(),
-        "load.frequency_ratio" => "frequency ratio δ₁".into(),
-        "load.mass_ratio" => "mass ratio δ₂".into(),
-        "load.initial_oscillation" => "initial oscillation δ₃".into(),
-        "load.lane" => "lane c/b".into(),
-        "load.patch" => "patch e/a".into(),
-        "bridge.span" => "span a (bridge.span)".into(),
-        "bridge.width" => "width b (bridge.width)".into(),
-        "bridge.dx" => "rigidity Dx (bridge.dx)".into(),
-        "bridge.dy" => "rigidity Dy (bridge.dy)".into(),
-        "bridge.h" => "rigidity H (bridge.h)".into(),
-        "bridge.d1" => "rigidity D1 (bridge.d1)".into(),
-        "bridge.rho" => "mass per area ρ (bridge.rho)".into(),
-        other => other.into(),
-    }
+    quantity(key).0.into()
 }
 
 /// A short legend part for one key's value, e.g. "α 0.174", "c/b 0.45",
 /// "beam".
 pub fn value_label(key: &str, value: &str) -> String {
-    let symbol = match key {
-        "y" => "y/b",
-        "load.speed_parameter" => "α",
-        "load.frequency_ratio" => "δ₁",
-        "load.mass_ratio" => "δ₂",
-        "load.initial_oscillation" => "δ₃",
-        "load.lane" => "c/b",
-        "load.patch" => "e/a",
-        "bridge.model" => return value.trim_matches('"').to_string(),
-        other => other,
-    };
-    format!("{symbol} {}", value.trim_matches('"'))
+    let value = value.trim_matches('"');
+    match quantity(key).1 {
+        "" => value.into(),
+        symbol => format!("{symbol} {value}"),
+    }
 }
 
 /// The name of an input for messages and default titles.

@@ -329,29 +329,19 @@ pub fn crowding(figure: &Figure) -> Vec<String> {
     for panel in &figure.panels {
         let lines = panel.series.len();
         let (_, _, rows) = legend_layout(lines);
-        let colours = {
-            let mut c: Vec<usize> = panel
-                .series
-                .iter()
-                .map(|s| s.colour % PALETTE.len())
-                .collect();
-            c.sort_unstable();
-            c.dedup();
-            c.len()
+        let distinct = |slots: &dyn Fn(usize) -> usize| {
+            let set: std::collections::BTreeSet<usize> =
+                panel.series.iter().map(|s| slots(s.colour)).collect();
+            set.len()
         };
-        let distinct = {
-            let mut c: Vec<usize> = panel.series.iter().map(|s| s.colour).collect();
-            c.sort_unstable();
-            c.dedup();
-            c.len()
-        };
-        if lines > rows || distinct > colours {
+        let repeats = distinct(&|c| c) > distinct(&|c| c % PALETTE.len());
+        if lines > rows || repeats {
             notes.push(format!(
                 "panel \"{}\" has {lines} lines: the legend lists {}{}; plot fewer cases or \
                  points",
                 panel.y_label,
                 if lines > rows { rows - 1 } else { lines },
-                if distinct > colours {
+                if repeats {
                     format!(" and the {} colours repeat", PALETTE.len())
                 } else {
                     String::new()
