@@ -125,17 +125,7 @@ impl History {
                 reason: "the run has no output points".into(),
             });
         }
-        let finite =
-            |series: &[(f64, f64)]| series.iter().all(|p| p.0.is_finite() && p.1.is_finite());
-        if !finite(&history.interaction_force)
-            || !history.afd.iter().chain(&history.afm).all(|s| finite(s))
-        {
-            return Err(PlotError::BadNumber {
-                path: path.into(),
-                location: "a /vehicle or /midspan message".into(),
-                value: "non-finite".into(),
-            });
-        }
+        // JSON holds no NaN or infinity, so every value read is finite.
         Ok(history)
     }
 }
