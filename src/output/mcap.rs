@@ -64,17 +64,24 @@ fn io(e: mcap::McapError) -> std::io::Error {
     std::io::Error::other(e.to_string())
 }
 
+/// An MCAP writer whose bytes depend on the messages only: zstd on the
+/// calling thread, no profile, no clock.
+fn deterministic_writer<W: Write + Seek>(w: W) -> std::io::Result<mcap::Writer<W>> {
+    mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_threads(0)
+        .profile("")
+        .create(w)
+        .map_err(io)
+}
+
 /// Writes the samples of `result` as MCAP to `w`.
 pub fn write_mcap<W: Write + Seek>(
     w: W,
     result: &RunResult,
     context: &McapContext<'_>,
 ) -> std::io::Result<()> {
-    let options = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_threads(0)
-        .profile("");
-    let mut writer = options.create(w).map_err(io)?;
+    let mut writer = deterministic_writer(w)?;
     let no_metadata = BTreeMap::new();
     let mut channel = |name: &str, topic: &str, schema: &str| -> std::io::Result<u16> {
         let schema_id = writer
@@ -176,11 +183,7 @@ pub fn write_spectrum_mcap<W: Write + Seek>(
     values: &[Vec<String>],
     summaries: &[crate::summary::Summary],
 ) -> std::io::Result<()> {
-    let options = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_threads(0)
-        .profile("");
-    let mut writer = options.create(w).map_err(io)?;
+    let mut writer = deterministic_writer(w)?;
     let schema = writer
         .add_schema(
             "bridgedyn.Spectrum",
