@@ -27,11 +27,13 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            (> d1); d1 (default 0, below min(h, sqrt(dx dy))); rho (mass per
            area, > 0); model \"plate\" (default) or \"beam\"
   [load]   lane c/b (default 0; |lane| + patch a/b <= 0.5); patch e/a
-           (default 0.025, in (0, 0.5)); the vehicle either as
-           speed_parameter alpha (0, 10], frequency_ratio delta1 >= 0,
-           mass_ratio delta2 > 0, initial_oscillation delta3 (default 0), or
-           as mass > 0, stiffness >= 0, speed > 0, initial_displacement
-           (default 0); g (default 9.81, > 0)
+           (default 0.025, in [1e-100, 0.5)); the vehicle either as
+           speed_parameter alpha (0, 10], frequency_ratio delta1 (0, or
+           1e-6 to 1000), mass_ratio delta2 (0, 1e6], initial_oscillation
+           delta3 (default 0, |delta3| <= 1000), or as mass > 0,
+           stiffness >= 0 (k/M in [1e-200, 1e200]), speed > 0,
+           initial_displacement (default 0, |z0| <= 1e100); g (default
+           9.81, > 0)
   [output] points: y/b at midspan, each in [-0.5, 0.5] (default
            [-0.45, 0, 0.45], at most 1000); max_samples: step samples in a
            run's MCAP (default 20000, 1 to 10000000)

@@ -296,3 +296,116 @@ fn a_point_near_a_patch_edge_converges_like_its_neighbours() {
     assert!((near_centre.0 - on_centre.0).abs() <= 1e-4 * on_centre.0.abs());
     assert!((near_centre.1 - on_centre.1).abs() <= 1e-4 * on_centre.1.abs());
 }
+
+/// From an independent review: a patch of 0.2 on Fig. 11's bridge straddles
+/// a nodal line of mode (1, 5), where the paper's coupling is not
+/// reciprocal; at δ1 = 4, α = 0.05 it printed R/(Mg) = 1.1e19 with exit 0.
+/// Now it is refused, naming the mode and the settings to change; with the
+/// fifth mode dropped the slow crossing keeps `R` near the weight, as a
+/// quasi-static load must.
+#[test]
+fn non_reciprocal_couplings_are_refused() {
+    let case = [
+        "load.patch=0.2",
+        "load.lane=0",
+        "load.frequency_ratio=4",
+        "load.speed_parameter=0.05",
+        "solver.step=0.02",
+    ];
+    let (code, _, stderr) = run(FIG11, &case);
+    assert_eq!(code, 3, "{stderr}");
+    assert!(
+        stderr.contains("(m = 1, n = 5)")
+            && stderr.contains("not reciprocal")
+            && stderr.contains("load.patch"),
+        "{stderr}"
+    );
+    let fewer: Vec<&str> = case.iter().copied().chain(["solver.n=4"]).collect();
+    let (code, summary, stderr) = run(FIG11, &fewer);
+    assert_eq!(code, 0, "{stderr}");
+    let force = &summary.unwrap()["interaction_force"];
+    let (max, min) = (
+        force["max"].as_f64().unwrap(),
+        force["min"].as_f64().unwrap(),
+    );
+    assert!(max < 1.1 && min > 0.9, "R/(Mg) from {min} to {max}");
+}
+
+/// From the tiny-patch property test: a moment peak on the lane under a
+/// patch of 4.6e-6 was off by 5.2 times its estimate, because the force's
+/// error, times the static line that is steep under the load, was compared
+/// only as part of the sum at the companion's nodes. Now the estimate covers
+/// a 4× finer run.
+#[test]
+fn a_peak_under_a_tiny_patch_on_the_lane_is_within_its_estimate() {
+    let case = [
+        "load.frequency_ratio=1.8419519966167093",
+        "load.initial_oscillation=-0.5330745983381133",
+        "load.lane=0.36858449508546487",
+        "load.mass_ratio=0.51135229437447",
+        "load.patch=0.00000464363998381123",
+        "load.speed_parameter=2.5773478055845556",
+        "output.points=[0.36858449508546487, 0.13480581255033353]",
+        "solver.m=[1, 2]",
+        "solver.n=3",
+    ];
+    let at = |step: &str| -> Vec<String> {
+        case.iter()
+            .map(|s| s.to_string())
+            .chain([format!("solver.step={step}")])
+            .collect()
+    };
+    let (coarse, fine) = (at("0.03880278306226238"), at("0.0097"));
+    let (code, got, stderr) = run(
+        FIG11,
+        &coarse.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let (code, reference, stderr) =
+        run(FIG11, &fine.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{stderr}");
+    agrees(&got.unwrap(), &reference.unwrap());
+}
+
+/// From an independent review: on a deck ten spans wide, a lone output
+/// point at the far edge had a static extreme some 1e-31 of the lane's, and
+/// its AFD of 3.2e30 was printed with exit 0, because "negligible" was
+/// judged among the output points only. The lane's centre now counts too.
+#[test]
+fn a_lone_far_point_has_no_amplification_factor() {
+    let wide = ["bridge.width=200", "load.lane=-0.45", "solver.step=0.01"];
+    let far: Vec<&str> = wide
+        .iter()
+        .copied()
+        .chain(["output.points=[0.45]"])
+        .collect();
+    let (code, summary, stderr) = run(FIG11, &far);
+    assert_eq!(code, 0, "{stderr}");
+    let point = &summary.unwrap()["points"][0];
+    assert!(
+        point["afd_max"].is_null() && point["afm_max"].is_null(),
+        "{point}"
+    );
+    assert!(
+        stderr.contains("lane's centre") && stderr.contains("y/b = 0.45"),
+        "{stderr}"
+    );
+    // Its static and dynamic extremes are still reported.
+    let static_far = point["static_deflection"].as_f64().unwrap();
+    assert!(point["deflection_max"].as_f64().unwrap().is_finite());
+    // Negligible indeed: below 1e-3 of the static extreme on the lane.
+    let near: Vec<&str> = wide
+        .iter()
+        .copied()
+        .chain(["output.points=[-0.45]"])
+        .collect();
+    let (code, summary, stderr) = run(FIG11, &near);
+    assert_eq!(code, 0, "{stderr}");
+    let static_lane = summary.unwrap()["points"][0]["static_deflection"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        static_far.abs() < 1e-3 * static_lane.abs(),
+        "{static_far} vs {static_lane}"
+    );
+}

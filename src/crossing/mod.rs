@@ -422,9 +422,9 @@ impl Crossing {
     /// two agree in sign unless the patch straddles a nodal line of a mode;
     /// where they disagree the coupling is not reciprocal, its frozen
     /// eigenvalues can be complex, and the crossing can grow without bound
-    /// (seen: `R/(Mg) = 4e77` with a patch of 0.2 on Fig. 11's bridge, whose
-    /// fourth and fifth modes change sign under it). A constant force
-    /// (`ω = 0`) has no such coupling.
+    /// (seen: `R/(Mg) = 1.1e19` at `δ1 = 4`, `α = 0.05` with a patch of 0.2 on
+    /// the centre line of Fig. 11's bridge, under which mode (1, 5) changes
+    /// sign). A constant force (`ω = 0`) has no such coupling.
     fn check_reciprocity(&self, vehicle: &SprungMass) -> Result<(), Error> {
         if vehicle.omega2 == 0.0 {
             return Ok(());
