@@ -23,7 +23,7 @@
 //! edge or a free edge converges as fast as its neighbours.
 //!
 //! The sum stops when the estimated tail of the envelope
-//! `E_m = |sinc(ke)|_env |y-factor - closed form|` (see [`tail_estimate`]) is
+//! `E_m = |sinc(ke)|_env |y-factor - closed form|` (see `tail_estimate`) is
 //! below the tolerance times the line's scale. The estimate bounds the error
 //! for every load position at once, because `|sin kx₀| <= 1`.
 

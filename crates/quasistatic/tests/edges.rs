@@ -7,10 +7,12 @@ use plate_modes::Plate;
 use quasistatic::asymptotic::beam_strip_sum;
 use quasistatic::levy::{Ratios, StripOperator};
 use quasistatic::{
-    InfluenceTable, Patch, Point, PointLines, Quantity, SeriesParams, influence_lines,
-    static_extreme,
+    InfluenceTable, Patch, Point, Quantity, SeriesParams, influence_lines, static_extreme,
 };
 use std::f64::consts::PI;
+
+mod common;
+use common::lines;
 
 /// Plates covering every form of the near field: complex roots, exactly
 /// repeated roots (with and without `D1`), distinct real roots, strongly
@@ -18,18 +20,9 @@ use std::f64::consts::PI;
 /// in `ν̂²`).
 fn plates() -> Vec<(&'static str, Plate)> {
     vec![
-        (
-            "beam-and-slab (complex roots)",
-            Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap(),
-        ),
-        (
-            "isotropic nu = 0.3 (repeated roots)",
-            Plate::new(5.0, 5.0, 1.0, 1.0, 1.0, 0.3, 1.0).unwrap(),
-        ),
-        (
-            "torsion-stiff (distinct real roots)",
-            Plate::new(1.0, 1.5, 2.0, 1.0, 3.0, 0.2, 1.0).unwrap(),
-        ),
+        common::beam_and_slab(),
+        common::isotropic(),
+        common::torsion_stiff(),
         (
             "very torsion-stiff (strongly distinct roots)",
             Plate::new(1.0, 1.5, 2.0, 1.0, 30.0, 0.2, 1.0).unwrap(),
@@ -39,17 +32,6 @@ fn plates() -> Vec<(&'static str, Plate)> {
             Plate::new(2.0, 1.0, 1.0, 1.0, 1.1, 0.0, 1.0).unwrap(),
         ),
     ]
-}
-
-fn lines(
-    plate: &Plate,
-    lane: f64,
-    e: f64,
-    points: &[Point],
-    params: &SeriesParams,
-) -> Vec<PointLines> {
-    influence_lines(plate, &Patch { lane, half_side: e }, points, params)
-        .unwrap_or_else(|err| panic!("lane {lane}, e {e}: {err}"))
 }
 
 /// `[δ_D, δ_M, M_y/P]` y-factors from `u`, `u''` (the formulas of

@@ -9,41 +9,25 @@ use quasistatic::{
 };
 use std::f64::consts::PI;
 
+mod common;
+use common::lines;
+
 /// Plates covering the three root regimes of the y-equation (`H²` above,
 /// equal to and below `Dx Dy`), with and without `D1`.
 fn plates() -> Vec<(&'static str, Plate)> {
     vec![
-        (
-            "beam-and-slab (complex roots)",
-            Plate::new(20.0, 10.0, 6.25e8, 6.25e6, 2.5e7, 0.0, 90.0).unwrap(),
-        ),
-        (
-            "isotropic nu = 0.3 (repeated roots)",
-            Plate::new(5.0, 5.0, 1.0, 1.0, 1.0, 0.3, 1.0).unwrap(),
-        ),
+        common::beam_and_slab(),
+        common::isotropic(),
         (
             "slab nu = 0 (repeated roots)",
             Plate::new(5.0, 5.0, 6.25e6, 6.25e6, 6.25e6, 0.0, 60.0).unwrap(),
         ),
-        (
-            "torsion-stiff (distinct real roots)",
-            Plate::new(1.0, 1.5, 2.0, 1.0, 3.0, 0.2, 1.0).unwrap(),
-        ),
+        common::torsion_stiff(),
         (
             "soft-x orthotropic (distinct real roots)",
             Plate::new(1.0, 2.0, 0.01, 1.0, 0.05, 0.009, 1.0).unwrap(),
         ),
     ]
-}
-
-fn lines(
-    plate: &Plate,
-    lane: f64,
-    half_side: f64,
-    points: &[Point],
-    params: &SeriesParams,
-) -> Vec<PointLines> {
-    influence_lines(plate, &Patch { lane, half_side }, points, params).unwrap()
 }
 
 /// Maxwell-Betti: the deflection at A under a point load at B equals the
