@@ -1,0 +1,104 @@
+//! `[solver]`: the modes retained, the static series' tolerance, the
+//! integrator and the largest error a run may report.
+
+use super::{
+    ConfigError, DEFAULT_MAX_ERROR, DEFAULT_SERIES_TOLERANCE, DEFAULT_STEP, Integration,
+    MAX_HARMONIC, MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number,
+    out_of_range,
+};
+
+/// `[solver]`, every key range-checked.
+pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigError> {
+    let listed = match solver.m {
+        None => vec![1],
+        Some(OneOrMany::One(m)) => vec![m],
+        Some(OneOrMany::Many(ms)) => ms,
+    };
+    if listed.is_empty() {
+        return Err(out_of_range(
+            "solver.m",
+            "[]",
+            "must list at least one harmonic",
+        ));
+    }
+    let mut harmonics = Vec::with_capacity(listed.len());
+    for &m in &listed {
+        if !(1..=MAX_HARMONIC).contains(&m) {
+            return Err(out_of_range(
+                "solver.m",
+                m,
+                format!("each harmonic must be an integer from 1 to {MAX_HARMONIC}"),
+            ));
+        }
+        harmonics.push(m as u32);
+    }
+    harmonics.sort_unstable();
+    if let Some(pair) = harmonics.windows(2).find(|w| w[0] == w[1]) {
+        return Err(out_of_range(
+            "solver.m",
+            pair[0],
+            "lists this harmonic twice",
+        ));
+    }
+    let n = solver.n.unwrap_or(5);
+    if !(1..=MAX_MODES_PER_HARMONIC).contains(&n) {
+        return Err(out_of_range(
+            "solver.n",
+            n,
+            format!("must be an integer from 1 to {MAX_MODES_PER_HARMONIC}"),
+        ));
+    }
+    let series_tolerance = solver.series_tolerance.unwrap_or(DEFAULT_SERIES_TOLERANCE);
+    if !(series_tolerance > 0.0 && series_tolerance <= 1e-3) {
+        return Err(out_of_range(
+            "solver.series_tolerance",
+            series_tolerance,
+            "must be a number in (0, 1e-3]",
+        ));
+    }
+    let integration = match (solver.step, solver.tolerance) {
+        (Some(_), Some(_)) => {
+            return Err(out_of_range(
+                "solver.tolerance",
+                "(set)",
+                "give solver.step (the paper's fixed RKN4) or solver.tolerance (the adaptive pair), not both",
+            ));
+        }
+        (_, Some(tolerance)) => {
+            if !(tolerance.is_finite() && (1e-14..=1e-2).contains(&tolerance)) {
+                return Err(out_of_range(
+                    "solver.tolerance",
+                    display_number(tolerance),
+                    "must lie in [1e-14, 1e-2]",
+                ));
+            }
+            Integration::Adaptive { tolerance }
+        }
+        (step, None) => {
+            let step = step.unwrap_or(DEFAULT_STEP);
+            if !(step.is_finite() && step > 0.0 && step <= 1.0) {
+                return Err(out_of_range(
+                    "solver.step",
+                    display_number(step),
+                    "must be a fraction of the shortest retained period in (0, 1]",
+                ));
+            }
+            Integration::PaperFixed { step }
+        }
+    };
+    let max_error = solver.max_error.unwrap_or(DEFAULT_MAX_ERROR);
+    if !(max_error.is_finite() && max_error > 0.0 && max_error <= 1.0) {
+        return Err(out_of_range(
+            "solver.max_error",
+            display_number(max_error),
+            "must be a relative error in (0, 1]",
+        ));
+    }
+    Ok(SolverConfig {
+        harmonics,
+        modes_per_harmonic: n as u32,
+        series_tolerance,
+        integration,
+        max_error,
+    })
+}
