@@ -117,7 +117,11 @@ pub fn tractor_semitrailer() -> Description {
 /// 7 DOF, a 1040 kg body on two axles 3 m apart with a 1.8 m track. Per
 /// wheel: unsprung 53 kg front and 76 kg rear, suspension 10000 and
 /// 13000 N/m with 2000 N s/m, tyre 2e5 N/m with 430 N s/m; doubled here to
-/// per axle.
+/// per axle. An anti-roll bar of 2.5e4 N m/rad on the front axle only
+/// (`Simulation_VBI.m`, lines 65-106; its stiffness matrix has the bar on
+/// wheels 1 and 2). Their matrix couples the bar to the body's roll with the
+/// opposite sign of a bar's twist, so that it resists even a rigid roll of
+/// the whole car; here the bar acts on the twist, `θ − (u₊ − u₋)/track`.
 pub fn full_car() -> Description {
     let axle_3d = |position, unsprung_per_wheel: f64, suspension_per_wheel: f64| Axle {
         track: 1.8,
@@ -134,6 +138,12 @@ pub fn full_car() -> Description {
             roll_inertia: 1180.0,
             ..body(1040.0, 1580.0, 1.5)
         }],
-        axles: vec![axle_3d(0.0, 53.0, 10000.0), axle_3d(3.0, 76.0, 13000.0)],
+        axles: vec![
+            Axle {
+                anti_roll_stiffness: 2.5e4,
+                ..axle_3d(0.0, 53.0, 10000.0)
+            },
+            axle_3d(3.0, 76.0, 13000.0),
+        ],
     }
 }

@@ -1,6 +1,10 @@
 //! The assembled vehicles against hand calculations done another way:
 //! two-mass closed forms for frequencies, the lever rule and a force-method
-//! solution for static axle loads, and VBI-2D's published frequencies.
+//! solution for static axle loads, and the peers' own numbers: VBI-2D's
+//! `B45_VehicleModel.m` and `B08_VehFreq.m` run under Octave on its template
+//! vehicles (commit 1d36c83 of github.com/DanielCanteroNTNU/VBI-2D), and the
+//! full car of github.com/JxdEngineer/3D-Simulation-of-Vehicle-Bridge-Interaction
+//! (commit 6fbdc61), with its anti-roll bar acting on the twist.
 
 use vehicle::{Axle, Body, Description, Dof, Vehicle, VehicleError, presets};
 
@@ -160,6 +164,28 @@ fn the_tractor_semitrailer_matches_a_force_method_solution() {
     assert!(close(total, 40_000.0 * G, 1e-13), "weight {total}");
 }
 
+#[test]
+fn the_tractor_semitrailer_matches_vbi2d() {
+    let truck = Vehicle::new(&presets::tractor_semitrailer(), G).unwrap();
+    assert_eq!(truck.dofs.len(), 8);
+    let loads = [55162.2066, 105278.2788, 78252.4774, 77319.8382, 76387.1989];
+    assert_all_close(
+        &truck.static_axle_loads(),
+        &loads,
+        1e-9,
+        "Vehicle_2A3 loads",
+    );
+    let hz = [
+        1.41055, 1.58908, 5.23508, 8.85083, 10.5353, 11.9807, 11.9817, 12.1271,
+    ];
+    assert_all_close(
+        &truck.frequencies_hz(),
+        &hz,
+        1e-5,
+        "Vehicle_2A3 frequencies",
+    );
+}
+
 /// A one-axle car with two wheels and an anti-roll bar separates into a
 /// symmetric quarter car and an antisymmetric roll pair: body roll
 /// inertia `I` on a spring `k_s t²/4 + k_ar` to the wheels' roll inertia
@@ -222,6 +248,19 @@ fn the_full_car_is_symmetric_across_its_track() {
     let loads = car.static_axle_loads();
     assert!(close(loads[0], (520.0 + 106.0) * G, 1e-12), "{loads:?}");
     assert!(close(loads[1], (520.0 + 152.0) * G, 1e-12), "{loads:?}");
+    // Jian, Xia and Sun's matrices with the bar on the twist: 3070.53 N per
+    // front wheel and 3296.16 N per rear wheel at g = 9.81.
+    let wheels: Vec<f64> = car.wheels.iter().map(|w| w.static_load).collect();
+    assert_all_close(
+        &wheels,
+        &[3070.53, 3070.53, 3296.16, 3296.16],
+        2e-6,
+        "wheel loads",
+    );
+    let hz = [
+        1.00614, 1.09887, 1.26930, 8.42731, 8.43146, 10.0212, 10.3847,
+    ];
+    assert_all_close(&car.frequencies_hz(), &hz, 1e-5, "full car");
 }
 
 #[test]
