@@ -45,7 +45,26 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            adaptive RKN6(4) pair ([1e-14, 1e-2]; a --set of either replaces
            the other); max_error: the largest relative error estimate a run
            may report (default 1e-3, (0, 1])
-  [sweep]  grid: KEY=SPEC strings used when no --grid is given";
+  [sweep]  grid: KEY=SPEC strings used when no --grid is given
+  [vehicle] (instead of [load]; SI units: kg, m, s, N) preset: one of
+           \"sprung-mass\", \"quarter-car\", \"two-axle-truck\",
+           \"tractor-semitrailer\", \"full-car\" (keys given override it);
+           speed (m/s, 1e-6 to 1e4) or speed_parameter alpha (0, 10];
+           lane c/b (default 0; every wheel's patch on the deck); start: x of
+           the front axle at t = 0 (m, default 0, negative on the approach);
+           patch e/a (default 0.025, [1e-6, 0.5]); g (default 9.81)
+  [[vehicle.body]] front first: mass (kg, required); centre (m behind the
+           front axle, required); pitch_inertia, roll_inertia (kg m², about
+           the centre of mass; required when the body pitches or rolls);
+           hitch (m behind the front axle; every body after the first)
+  [[vehicle.axle]] front first, the first at position 0: position (m behind
+           the front axle, required); body (index, default 0); track (m,
+           default 0 = one wheel); per axle: unsprung_mass (kg, default 0 =
+           the suspension bears on the deck), suspension_stiffness (N/m,
+           required), suspension_damping (N s/m, default 0), tyre_stiffness
+           (N/m, required with an unsprung mass), tyre_damping (default 0),
+           anti_roll_stiffness (N m/rad, default 0); --set reaches an entry
+           by index: vehicle.axle.1.track=1.8";
 
 /// The config keys and the exit codes, for `--help`.
 fn concat_help() -> String {
@@ -82,7 +101,23 @@ pub enum Command {
     /// Figures as SVG (and PNG): spectra, history curves, transverse distributions.
     #[command(long_about = PLOT_ABOUT, after_help = EXIT_CODES)]
     Plot(PlotArgs),
+    /// A vehicle's degrees of freedom, static axle loads and natural frequencies.
+    #[command(long_about = VEHICLE_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
+    Vehicle(VehicleArgs),
 }
+
+const VEHICLE_ABOUT: &str =
+    "A vehicle's degrees of freedom, static axle loads and natural frequencies.
+
+Reads only the config's [vehicle] (a bridge is not needed) and prints, so
+that a vehicle can be checked before it is run:
+  - its weight (N; bodies and unsprung masses) and its degrees of freedom
+    (displacements positive down; pitch positive lowers the back, roll
+    positive lowers the +y side);
+  - each axle's position (m behind the front axle), body, track, wheels,
+    static load (N) and share of the weight, from the springs when the
+    vehicle is statically indeterminate;
+  - the undamped natural frequencies on a rigid road (Hz).";
 
 const PLOT_ABOUT: &str =
     "Figures as SVG (and PNG): spectra, history curves, transverse distributions.
@@ -345,6 +380,19 @@ pub struct ConfigArgs {
     /// order after the file.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
+}
+
+/// `bridgedyn vehicle`.
+#[derive(Debug, Args)]
+pub struct VehicleArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Print JSON, `{"preset", "weight", "dofs": [names], "axles":
+    /// [{"position", "body", "track", "wheels", "static_load", "share"}],
+    /// "frequencies_hz": [...]}`, instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `bridgedyn modes`.

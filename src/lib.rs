@@ -30,5 +30,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Sweep(args) => commands::sweep::run(args, out),
         cli::Command::Check(args) => commands::check::run(args, out),
         cli::Command::Plot(args) => commands::plot::run(args, out),
+        cli::Command::Vehicle(args) => commands::vehicle::run(args, out),
     }
 }

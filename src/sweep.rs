@@ -382,10 +382,7 @@ fn run_case(
 }
 
 fn summary(crossing: &Crossing, s: &Scenario) -> Result<Summary, Error> {
-    let vehicle = s
-        .load
-        .vehicle
-        .ok_or_else(|| Error::Usage("[load] has no vehicle: a sweep needs one".into()))?;
+    let vehicle = s.sprung_load()?;
     let sprung = crossing.sprung_mass(&vehicle, s.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(s, false))?;
     result.check(s.solver.max_error, s.solver.integration)?;

@@ -131,12 +131,9 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error> {
 
 fn run_case(plan: &CasePlan, baseline: &Path) -> Result<Summary, Error> {
     let scenario = config::load(&plan.config, &plan.overrides)?;
-    let vehicle = scenario.load.vehicle.ok_or_else(|| {
-        baseline_error(
-            baseline,
-            format!("{}: the config has no vehicle in [load]", plan.name),
-        )
-    })?;
+    let vehicle = scenario
+        .sprung_load()
+        .map_err(|e| baseline_error(baseline, format!("{}: {e}", plan.name)))?;
     let crossing = Crossing::new(&scenario)?;
     let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(&scenario, false))?;

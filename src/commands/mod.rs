@@ -6,3 +6,4 @@ pub mod plot;
 pub mod run;
 pub mod statics;
 pub mod sweep;
+pub mod vehicle;

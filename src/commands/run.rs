@@ -25,13 +25,7 @@ pub struct RunOutcome {
 /// Runs the crossing of `scenario`, recording samples when `record` is set,
 /// and warns on stderr if the wheel would leave the deck.
 pub fn compute(scenario: &Scenario, record: bool) -> Result<RunOutcome, Error> {
-    let vehicle = scenario.load.vehicle.ok_or_else(|| {
-        Error::Usage(
-            "[load] has no vehicle: give speed_parameter, frequency_ratio and mass_ratio \
-             (and initial_oscillation), or mass, stiffness and speed (and initial_displacement)"
-                .into(),
-        )
-    })?;
+    let vehicle = scenario.sprung_load()?;
     let crossing = Crossing::new(scenario)?;
     let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(scenario, record))?;

@@ -11,6 +11,9 @@ mod load;
 mod output;
 mod overrides;
 mod solver;
+mod vehicle;
+
+pub use vehicle::{VehicleConfig, VehicleSpeed};
 
 use overrides::apply_override;
 use plate_modes::Plate;
@@ -62,6 +65,10 @@ pub enum ConfigError {
         value: String,
         expected: String,
     },
+
+    /// A vehicle whose parts do not hold together.
+    #[error(transparent)]
+    Vehicle(::vehicle::VehicleError),
 }
 
 /// Either one value or a list, so that `m = 1` and `m = [1, 3]` both work.
@@ -81,6 +88,7 @@ struct RawConfig {
     output: Option<RawOutput>,
     solver: Option<RawSolver>,
     sweep: Option<RawSweep>,
+    vehicle: Option<vehicle::RawVehicle>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -188,6 +196,14 @@ pub enum Vehicle {
         speed: f64,
         initial_displacement: f64,
     },
+    /// A `[vehicle]` that is the paper's sprung mass, given physically but
+    /// at `vehicle.speed_parameter` α (its speed follows from the bridge's
+    /// fundamental period).
+    PhysicalAtSpeedParameter {
+        mass: f64,
+        stiffness: f64,
+        speed_parameter: f64,
+    },
 }
 
 /// Which bridge theory `bridge.model` selects.
@@ -265,6 +281,27 @@ pub struct Scenario {
     pub output: OutputConfig,
     /// `[solver]`.
     pub solver: SolverConfig,
+    /// `[vehicle]`: a multi-axle vehicle, exclusive of `[load]`.
+    pub vehicle: Option<VehicleConfig>,
+}
+
+impl Scenario {
+    /// The paper's sprung load that `run`, `sweep` and `check` integrate:
+    /// `[load]`'s, or a `[vehicle]` that is one spring and mass.
+    pub fn sprung_load(&self) -> Result<Vehicle, ConfigError> {
+        if let Some(vehicle) = self.load.vehicle {
+            return Ok(vehicle);
+        }
+        Err(match &self.vehicle {
+            Some(config) => vehicle::not_yet_runnable(config),
+            None => ConfigError::Missing {
+                key: "load",
+                meaning: "the config has no vehicle: give [load] speed_parameter, \
+                          frequency_ratio and mass_ratio (and initial_oscillation), or mass, \
+                          stiffness and speed (and initial_displacement); or a [vehicle]",
+            },
+        })
+    }
 }
 
 /// Reads `path`, applies the `--set` overrides in order, and validates.
@@ -275,6 +312,16 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ConfigError> 
         source,
     })?;
     parse(&text, &shown, overrides)
+}
+
+/// Reads `path`, applies the overrides and validates only its `[vehicle]`.
+pub fn load_vehicle(path: &Path, overrides: &[String]) -> Result<VehicleConfig, ConfigError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        path: shown.clone(),
+        source,
+    })?;
+    ParsedConfig::new(&text, &shown)?.vehicle(overrides)
 }
 
 /// Parses config text (named `origin` in messages), applies the overrides and
@@ -302,33 +349,61 @@ impl ParsedConfig {
 
     /// The validated scenario after the overrides, applied in order.
     pub fn scenario(&self, overrides: &[String]) -> Result<Scenario, ConfigError> {
+        let (table, raw) = self.resolve(overrides)?;
+        let mut scenario = validate(raw)?;
+        scenario.resolved = toml::to_string(&table).unwrap_or_default();
+        Ok(scenario)
+    }
+
+    /// Only the `[vehicle]` after the overrides: what `bridgedyn vehicle`
+    /// needs, without a bridge.
+    pub fn vehicle(&self, overrides: &[String]) -> Result<VehicleConfig, ConfigError> {
+        let (_, raw) = self.resolve(overrides)?;
+        let section = raw.vehicle.ok_or(ConfigError::Missing {
+            key: "vehicle",
+            meaning: "the config has no [vehicle] section (give vehicle.preset or \
+                      [[vehicle.body]] and [[vehicle.axle]])",
+        })?;
+        vehicle::validate_vehicle(section)
+    }
+
+    /// The table after the overrides and the preset's expansion, and its
+    /// raw sections.
+    fn resolve(&self, overrides: &[String]) -> Result<(toml::Table, RawConfig), ConfigError> {
         let mut table = self.table.clone();
         for assignment in overrides {
             apply_override(&mut table, assignment)?;
         }
-        let raw: RawConfig = match table.clone().try_into() {
-            Ok(raw) => raw,
-            // Find the override to blame by applying them one at a time.
-            Err(e) => {
-                let mut partial = self.table.clone();
-                for assignment in overrides {
-                    apply_override(&mut partial, assignment)?;
-                    if let Err(e) = partial.clone().try_into::<RawConfig>() {
-                        return Err(ConfigError::Override {
-                            assignment: assignment.clone(),
-                            message: friendly(e.message()),
-                        });
-                    }
-                }
-                return Err(ConfigError::Override {
-                    assignment: overrides.join(" "),
-                    message: friendly(e.message()),
-                });
+        vehicle::expand_preset(&mut table)?;
+        match table.clone().try_into() {
+            Ok(raw) => Ok((table, raw)),
+            Err(e) => Err(self.blame(overrides, e)),
+        }
+    }
+
+    /// The first override after which the table no longer deserializes.
+    fn blame(&self, overrides: &[String], error: toml::de::Error) -> ConfigError {
+        let mut partial = self.table.clone();
+        for assignment in overrides {
+            if let Err(e) = apply_override(&mut partial, assignment) {
+                return e;
             }
-        };
-        let mut scenario = validate(raw)?;
-        scenario.resolved = toml::to_string(&table).unwrap_or_default();
-        Ok(scenario)
+            let mut expanded = partial.clone();
+            let failure = match vehicle::expand_preset(&mut expanded) {
+                Err(e) => return e,
+                Ok(()) => expanded.try_into::<RawConfig>().err(),
+            };
+            if let Some(e) = failure {
+                return ConfigError::Override {
+                    assignment: assignment.clone(),
+                    message: friendly(e.message()),
+                };
+            }
+        }
+        ConfigError::Override {
+            assignment: overrides.join(" "),
+            message: friendly(error.message()),
+        }
     }
 }
 
@@ -371,6 +446,15 @@ fn friendly(message: &str) -> String {
         .replace("expected struct RawOutput", "expected the table [output]")
         .replace("expected struct RawSolver", "expected the table [solver]")
         .replace("expected struct RawSweep", "expected the table [sweep]")
+        .replace("expected struct RawVehicle", "expected the table [vehicle]")
+        .replace(
+            "expected struct RawBody",
+            "expected a table [[vehicle.body]]",
+        )
+        .replace(
+            "expected struct RawAxle",
+            "expected a table [[vehicle.axle]]",
+        )
         .replace("expected struct RawConfig", "expected a table")
 }
 
@@ -417,8 +501,26 @@ pub fn display_number(value: f64) -> String {
 fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     let (plate, model) = bridge::validate_bridge(raw.bridge.unwrap_or_default())?;
     let solver = solver::validate_solver(raw.solver.unwrap_or_default())?;
-    let load = load::validate_load(raw.load.unwrap_or_default(), &plate)?;
+    if raw.load.is_some() && raw.vehicle.is_some() {
+        return Err(out_of_range(
+            "vehicle",
+            "(set)",
+            "[load] and [vehicle] exclude each other: the paper's sprung mass is [load], \
+             a multi-axle vehicle is [vehicle] (its lane and patch are vehicle.lane and \
+             vehicle.patch); give one",
+        ));
+    }
     let output = output::validate_output(raw.output.unwrap_or_default())?;
+    let (load, vehicle) = match raw.vehicle {
+        Some(section) => {
+            let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
+            (vehicle::as_paper_load(&config), Some(config))
+        }
+        None => (
+            load::validate_load(raw.load.unwrap_or_default(), &plate)?,
+            None,
+        ),
+    };
     Ok(Scenario {
         title: raw.title,
         plate,
@@ -428,6 +530,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         load,
         output,
         solver,
+        vehicle,
     })
 }
 

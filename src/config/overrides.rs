@@ -29,18 +29,26 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
     })?;
     let (leaf, parents) = path.split_last().expect("path is not empty");
     let mut node = table;
-    for (depth, part) in parents.iter().enumerate() {
+    let mut depth = 0;
+    while depth < parents.len() {
+        let here = path[..=depth].join(".");
         let entry = node
-            .entry(part.to_string())
+            .entry(parents[depth].to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        node = match entry {
-            toml::Value::Table(t) => t,
-            _ => {
-                return Err(fail(format!(
-                    "{} is a value, not a table",
-                    path[..=depth].join(".")
-                )));
-            }
+        (node, depth) = match entry {
+            toml::Value::Table(t) => (t, depth + 1),
+            toml::Value::Array(entries) => match parents.get(depth + 1) {
+                Some(index) => (
+                    array_entry(entries, index, &here).map_err(&fail)?,
+                    depth + 2,
+                ),
+                None => {
+                    return Err(fail(format!(
+                        "{here}.{leaf}: name a key inside the entry, e.g. {here}.{leaf}.KEY"
+                    )));
+                }
+            },
+            _ => return Err(fail(format!("{here} is a value, not a table"))),
         };
     }
     node.insert(leaf.to_string(), value);
@@ -57,6 +65,29 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
         node.remove(other);
     }
     Ok(())
+}
+
+/// The entry `index` of the array of tables `here`.
+fn array_entry<'a>(
+    entries: &'a mut [toml::Value],
+    index: &str,
+    here: &str,
+) -> Result<&'a mut toml::Table, String> {
+    let count = entries.len();
+    let position = index
+        .parse::<usize>()
+        .ok()
+        .filter(|&i| i < count)
+        .ok_or_else(|| {
+            format!(
+                "{here} has {count} entries: `{index}` is not an index from 0 to {}",
+                count.max(1) - 1
+            )
+        })?;
+    match &mut entries[position] {
+        toml::Value::Table(t) => Ok(t),
+        _ => Err(format!("{here}.{index} is a value, not a table")),
+    }
 }
 
 fn parse_value(text: &str) -> Option<toml::Value> {

@@ -291,6 +291,17 @@ impl Crossing {
                 initial_displacement,
                 g,
             },
+            Vehicle::PhysicalAtSpeedParameter {
+                mass,
+                stiffness,
+                speed_parameter,
+            } => SprungMass {
+                mass,
+                omega2: stiffness / mass,
+                speed: self.span * speed_parameter * self.basis.fundamental / PI,
+                initial_displacement: 0.0,
+                g,
+            },
         }
     }
 

@@ -110,25 +110,40 @@ impl Description {
         let key = |name: &str| format!("vehicle.body.{i}.{name}");
         positive(&key("mass"), body.mass, MAX_PROPERTY)?;
         length(&key("centre"), body.centre)?;
+        let why = |error: VehicleError, reason: &str| match error {
+            VehicleError::OutOfRange {
+                key,
+                value,
+                expected,
+            } => VehicleError::OutOfRange {
+                key,
+                value,
+                expected: format!("{expected}: body {i} {reason}"),
+            },
+            other => other,
+        };
         if self.pitches(i) {
-            positive(&key("pitch_inertia"), body.pitch_inertia, MAX_PROPERTY)?;
+            positive(&key("pitch_inertia"), body.pitch_inertia, MAX_PROPERTY)
+                .map_err(|e| why(e, "pitches (it has axles at two positions or a hitch)"))?;
         }
         if self.rolls(i) {
-            positive(&key("roll_inertia"), body.roll_inertia, MAX_PROPERTY)?;
+            positive(&key("roll_inertia"), body.roll_inertia, MAX_PROPERTY)
+                .map_err(|e| why(e, "rolls (one of its axles has track > 0)"))?;
         }
         match (i, body.hitch) {
             (0, Some(h)) => Err(out_of_range(
                 key("hitch"),
                 h,
-                "the first body has no hitch: a hitch joins a body to the one before it",
+                "must be absent: the first body has no hitch (a hitch joins a body to the one before it)",
             )),
             (0, None) => Ok(()),
             (_, None) => Err(VehicleError::OutOfRange {
                 key: key("hitch"),
                 value: "(missing)".into(),
-                expected: "every body after the first needs a hitch: the point, in metres \
-                           behind the front axle, that joins it to the body before"
-                    .into(),
+                expected:
+                    "is required: every body after the first needs a hitch, the point in metres \
+                           behind the front axle that joins it to the body before"
+                        .into(),
             }),
             (_, Some(h)) => length(&key("hitch"), h),
         }
@@ -161,8 +176,8 @@ impl Description {
             return Err(out_of_range(
                 key("anti_roll_stiffness"),
                 axle.anti_roll_stiffness,
-                "an anti-roll bar needs two wheels with their own mass (track > 0 and \
-                 unsprung_mass > 0)",
+                "must be 0 here: an anti-roll bar needs two wheels with their own mass \
+                 (track > 0 and unsprung_mass > 0)",
             ));
         }
         Ok(())
@@ -175,7 +190,7 @@ impl Description {
                 key: key("body"),
                 value: axle.body.to_string(),
                 expected: format!(
-                    "an index of [[vehicle.body]], 0 to {}",
+                    "must be an index of [[vehicle.body]], from 0 to {}",
                     self.bodies.len() - 1
                 ),
             });
@@ -184,7 +199,7 @@ impl Description {
             return Err(out_of_range(
                 key("position"),
                 axle.position,
-                "the first axle is the front axle, at position 0",
+                "must be 0: the first axle is the front axle",
             ));
         }
         length(&key("position"), axle.position)?;
@@ -192,11 +207,15 @@ impl Description {
             return Err(out_of_range(
                 key("position"),
                 axle.position,
-                "axles are listed front first: a position no smaller than the axle before",
+                "must be no smaller than the axle before: axles are listed front first",
             ));
         }
         if !(0.0..=MAX_LENGTH).contains(&axle.track) {
-            return Err(out_of_range(key("track"), axle.track, "0 to 1000 m"));
+            return Err(out_of_range(
+                key("track"),
+                axle.track,
+                "must lie in [0, 1000] m",
+            ));
         }
         Ok(())
     }
@@ -217,7 +236,7 @@ fn positive(key: &str, value: f64, max: f64) -> Result<(), VehicleError> {
         Err(out_of_range(
             key.into(),
             value,
-            &format!("a positive number up to {max:e}"),
+            &format!("must be a positive number up to {max:e}"),
         ))
     }
 }
@@ -226,7 +245,11 @@ fn non_negative(key: &str, value: f64, max: f64) -> Result<(), VehicleError> {
     if (0.0..=max).contains(&value) {
         Ok(())
     } else {
-        Err(out_of_range(key.into(), value, &format!("0 to {max:e}")))
+        Err(out_of_range(
+            key.into(),
+            value,
+            &format!("must lie in [0, {max:e}]"),
+        ))
     }
 }
 
@@ -234,6 +257,10 @@ fn length(key: &str, value: f64) -> Result<(), VehicleError> {
     if value.abs() <= MAX_LENGTH {
         Ok(())
     } else {
-        Err(out_of_range(key.into(), value, "a length within ±1000 m"))
+        Err(out_of_range(
+            key.into(),
+            value,
+            "must be a length within ±1000 m",
+        ))
     }
 }

@@ -1,0 +1,305 @@
+//! `[vehicle]` configs and `bridgedyn vehicle`: the paper's sprung mass
+//! written as a vehicle gives the `[load]` numbers; VBI-2D's public
+//! verification case on a beam; the written-out presets are the presets;
+//! overrides by index; refusals that name their key.
+
+mod common;
+
+use common::{bridgedyn, json_doc, scratch_dir};
+use serde_json::Value;
+use std::path::PathBuf;
+
+const FIG11: &str = "configs/paper/fig11.toml";
+const VBI2D_SMOOTH: &str = "configs/verification/vbi2d-smooth.toml";
+const PRESETS: [&str; 5] = [
+    "sprung-mass",
+    "quarter-car",
+    "two-axle-truck",
+    "tractor-semitrailer",
+    "full-car",
+];
+
+fn write(name: &str, text: &str) -> PathBuf {
+    let path = scratch_dir("cli_vehicle").join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// Runs `bridgedyn ARGS`, asserts exit 2 and every needle in the message.
+fn refused(args: &[&str], needles: &[&str]) -> String {
+    let out = bridgedyn().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for needle in needles {
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in: {err}");
+    }
+    err
+}
+
+/// Every number under `a` equals the one at the same place under `b` to
+/// `rel` of the larger, or both are null.
+fn assert_same_numbers(a: &Value, b: &Value, rel: f64, at: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            for (key, value) in x {
+                assert_same_numbers(value, &y[key], rel, &format!("{at}.{key}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                assert_same_numbers(p, q, rel, &format!("{at}[{i}]"));
+            }
+        }
+        (Value::Number(_), Value::Number(_)) => {
+            let (p, q) = (number(a), number(b));
+            let scale = p.abs().max(q.abs()).max(f64::MIN_POSITIVE);
+            assert!((p - q).abs() <= rel * scale, "{at}: {p:e} against {q:e}");
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// Fig. 11 (α = 0.174, δ1 = 0.6, δ2 = 1) as a `[vehicle]`: M = δ2 ρab and
+/// k = M (δ1 p11)², with p11 from `bridgedyn modes`.
+#[test]
+fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
+    let modes = json_doc("modes", &[FIG11]);
+    let p11 = number(&modes["modes"][0]["omega"]);
+    assert_eq!(
+        (
+            modes["modes"][0]["m"].as_u64(),
+            modes["modes"][0]["n"].as_u64()
+        ),
+        (Some(1), Some(1))
+    );
+    let mass = 1.0 * 90.0 * 20.0 * 10.0;
+    let stiffness = mass * (0.6 * p11).powi(2);
+    let fig11 = std::fs::read_to_string(FIG11).unwrap();
+    let bridge = &fig11[fig11.find("[bridge]").unwrap()..fig11.find("[load]").unwrap()];
+    let text = format!(
+        "{bridge}\n[vehicle]\nspeed_parameter = 0.174\nlane = 0.45\npatch = 0.025\n\
+         [[vehicle.body]]\nmass = {mass:?}\ncentre = 0.0\n\
+         [[vehicle.axle]]\nposition = 0.0\nsuspension_stiffness = {stiffness:?}\n\
+         [output]\npoints = [-0.45, 0.0, 0.45]\n[solver]\nm = [1]\nn = 5\nstep = 0.1\n"
+    );
+    let config = write("fig11-as-vehicle.toml", &text);
+    let as_vehicle = json_doc("run", &[config.to_str().unwrap()]);
+    let as_load = json_doc("run", &[FIG11]);
+    for key in ["interaction_force", "points", "error_estimate"] {
+        assert_same_numbers(&as_vehicle[key], &as_load[key], 1e-12, key);
+    }
+}
+
+/// VBI-2D's verification case (a sprung mass at 25 m/s on a 25 m beam,
+/// smooth road): DAF 1.10924 from an independent converged modal solution,
+/// 4.18545e-4 m at t = 0.436 s from VBI-2D at its 1 ms Newmark step, and
+/// the static midspan deflection M g L³ / (48 EI).
+#[test]
+fn the_beam_reproduces_vbi2ds_smooth_verification_case() {
+    let summary = json_doc("run", &[VBI2D_SMOOTH]);
+    let point = &summary["points"][0];
+    let (afd, afd_error) = (number(&point["afd_max"]), number(&point["afd_max_error"]));
+    assert!(
+        (afd - 1.10924).abs() <= afd_error + 5e-6,
+        "DAF {afd} ± {afd_error}"
+    );
+    let deflection = number(&point["deflection_max"]);
+    assert!(
+        (deflection / 4.18545e-4 - 1.0).abs() < 2e-3,
+        "max deflection {deflection:e}"
+    );
+    let time = number(&point["x_at_deflection_max"]) * 25.0 / 25.0;
+    assert!((time - 0.436).abs() < 2e-3, "at t = {time}");
+    let closed_form = 5750.0 * 9.81 * 25f64.powi(3) / (48.0 * 4.86535e10);
+    let static_deflection = number(&point["static_deflection"]);
+    assert!(
+        (static_deflection / closed_form - 1.0).abs() < 1e-6,
+        "{static_deflection:e}"
+    );
+    // The modes the paper's split leaves out barely matter: 5 against 10.
+    let five = json_doc("run", &[VBI2D_SMOOTH, "--set", "solver.m=[1,2,3,4,5]"]);
+    let afd_5 = number(&five["points"][0]["afd_max"]);
+    assert!(
+        (afd_5 - afd).abs() < 2e-5,
+        "5 modes {afd_5} against 10 modes {afd}"
+    );
+}
+
+#[test]
+fn the_written_out_presets_are_the_presets() {
+    for name in PRESETS {
+        let file = format!("configs/vehicles/{name}.toml");
+        let written = json_doc("vehicle", &[&file]);
+        let preset = write(
+            &format!("{name}.toml"),
+            &format!("[vehicle]\npreset = \"{name}\"\n"),
+        );
+        let built_in = json_doc("vehicle", &[preset.to_str().unwrap()]);
+        for key in ["weight", "dofs", "axles", "frequencies_hz"] {
+            assert_eq!(written[key], built_in[key], "{name}: {key}");
+        }
+    }
+}
+
+#[test]
+fn static_axle_loads_balance_the_weight() {
+    for name in PRESETS {
+        let report = json_doc("vehicle", &[&format!("configs/vehicles/{name}.toml")]);
+        let weight = number(&report["weight"]);
+        let axles = report["axles"].as_array().unwrap();
+        let total: f64 = axles.iter().map(|a| number(&a["static_load"])).sum();
+        let shares: f64 = axles.iter().map(|a| number(&a["share"])).sum();
+        assert!(
+            (total / weight - 1.0).abs() < 1e-12,
+            "{name}: {total} against {weight}"
+        );
+        assert!((shares - 1.0).abs() < 1e-12, "{name}: shares {shares}");
+    }
+}
+
+/// A planar preset made 3-D by `--set`: the axle gains a wheel and the body
+/// a roll; its vertical loads cannot change.
+#[test]
+fn overrides_reach_an_axle_by_index() {
+    let config = write("semi.toml", "[vehicle]\npreset = \"tractor-semitrailer\"\n");
+    let config = config.to_str().unwrap();
+    let planar = json_doc("vehicle", &[config]);
+    let tracked = json_doc(
+        "vehicle",
+        &[
+            config,
+            "--set",
+            "vehicle.axle.1.track=1.8",
+            "--set",
+            "vehicle.body.0.roll_inertia=3000",
+        ],
+    );
+    assert_eq!(tracked["axles"][1]["wheels"], 2);
+    let dofs = tracked["dofs"].as_array().unwrap();
+    assert_eq!(dofs.len(), planar["dofs"].as_array().unwrap().len() + 2);
+    assert!(dofs.contains(&Value::from("body 0 roll")), "{dofs:?}");
+    for (a, b) in planar["axles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(tracked["axles"].as_array().unwrap())
+    {
+        let (p, q) = (number(&a["static_load"]), number(&b["static_load"]));
+        assert!((p - q).abs() <= 1e-9 * p, "{p} against {q}");
+    }
+}
+
+#[test]
+fn bad_vehicles_are_refused_by_key() {
+    let semi = write(
+        "semi-bad.toml",
+        "[vehicle]\npreset = \"tractor-semitrailer\"\n",
+    );
+    let semi = semi.to_str().unwrap();
+    refused(
+        &["vehicle", semi, "--set", "vehicle.axle.7.track=1"],
+        &["vehicle.axle.7", "5 axles"],
+    );
+    refused(
+        &["vehicle", semi, "--set", "vehicle.preset=bus"],
+        &["vehicle.preset", "\"full-car\""],
+    );
+    refused(
+        &["vehicle", semi, "--set", "vehicle.axle.1.track=1.8"],
+        &["vehicle.body.0.roll_inertia", "rolls"],
+    );
+    refused(
+        &["vehicle", semi, "--set", "vehicle.axle.2.position=1"],
+        &["vehicle.axle.2.position", "front first"],
+    );
+    refused(
+        &["vehicle", semi, "--set", "vehicle.axle.0.wheel_mass=1"],
+        &["--set vehicle.axle.0.wheel_mass=1", "wheel_mass"],
+    );
+    let typo = write(
+        "typo.toml",
+        "[vehicle]\npreset = \"quarter-car\"\n\n[[vehicle.axle]]\nposition = 0.0\nsprung = 1\n",
+    );
+    refused(
+        &["vehicle", typo.to_str().unwrap()],
+        &["typo.toml:6:1:", "sprung"],
+    );
+    let fig11 = std::fs::read_to_string(FIG11).unwrap();
+    let both = write(
+        "both.toml",
+        &format!("{fig11}\n[vehicle]\npreset = \"sprung-mass\"\nspeed = 10.0\n"),
+    );
+    refused(
+        &["run", both.to_str().unwrap()],
+        &["[load] and [vehicle] exclude each other"],
+    );
+    refused(
+        &[
+            "run",
+            "configs/vehicles/full-car.toml",
+            "--set",
+            "vehicle.lane=0.45",
+        ],
+        &["vehicle.lane = 0.45", "axle 0", "on the deck"],
+    );
+}
+
+/// Until the coupled multi-axle run exists, a vehicle it cannot integrate
+/// is refused before any output is written.
+#[test]
+fn a_vehicle_the_run_cannot_integrate_is_refused_without_output() {
+    let out = scratch_dir("cli_vehicle").join("semi.mcap");
+    let _ = std::fs::remove_file(&out);
+    refused(
+        &[
+            "run",
+            "configs/vehicles/tractor-semitrailer.toml",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "2 bodies and 5 axles",
+            "not implemented yet",
+            "bridgedyn vehicle",
+        ],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_sweep_reaches_vehicle_keys() {
+    let out = scratch_dir("cli_vehicle").join("speeds.csv");
+    let config = "configs/vehicles/sprung-mass.toml";
+    let status = bridgedyn()
+        .args([
+            "sweep",
+            config,
+            "--grid",
+            "vehicle.speed=10,20",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6, "{csv}");
+    let single = json_doc("run", &[config, "--set", "vehicle.speed=20"]);
+    let afd: f64 = number(&single["points"][0]["afd_max"]);
+    let row = rows
+        .iter()
+        .find(|r| r.starts_with("20,-0.45,"))
+        .expect("the 20 m/s row");
+    let column: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+    assert_eq!(column, afd, "{row}");
+}
