@@ -125,6 +125,104 @@ impl ModalBasis {
     }
 }
 
+/// The retained modes as the wheels of a vehicle see them, on several lanes
+/// (`y/b`) at once: per mode `p_j`, `k_j = m π / a` and the modal mass
+/// `ρ a b K_j`, and per lane `Y_j(c)` (where a wheel reads the deck, eq. 8)
+/// and `f_j = sinc(k_j e) (1/2e) ∫ Y_j dy` over its patch (where it loads
+/// the deck, eq. 7). Ordered by frequency, as [`ModalBasis`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaneModes {
+    /// `p_j`.
+    pub omega: Vec<f64>,
+    /// `k_j = m π / a`.
+    pub wavenumber: Vec<f64>,
+    /// `ρ a b K_j`.
+    pub modal_mass: Vec<f64>,
+    /// `[lane][mode]`: `Y_j(c)`.
+    pub shape: Vec<Vec<f64>>,
+    /// `[lane][mode]`: `f_j`.
+    pub load: Vec<Vec<f64>>,
+}
+
+/// One mode on the lanes, before [`LaneModes`] transposes them.
+struct LaneMode {
+    omega: f64,
+    wavenumber: f64,
+    /// `K_j`.
+    norm: f64,
+    shape: Vec<f64>,
+    load: Vec<f64>,
+}
+
+impl LaneModes {
+    /// The modes of `scenario` (its model, `solver.m` and `solver.n`) on
+    /// `lanes`, with square patches of half-side `patch · a`.
+    pub fn build(scenario: &Scenario, lanes: &[f64], patch: f64) -> Result<Self, Error> {
+        let plate = &scenario.plate;
+        let (a, b) = (plate.span(), plate.width());
+        let e = patch * a;
+        let sinc = |k: f64| {
+            if k * e == 0.0 {
+                1.0
+            } else {
+                (k * e).sin() / (k * e)
+            }
+        };
+        let rho_ab = plate.rho() * a * b;
+        let mut rows: Vec<LaneMode> = Vec::new();
+        match scenario.model {
+            BridgeModel::Plate => {
+                let count = scenario.solver.modes_per_harmonic as usize;
+                for &m in &scenario.solver.harmonics {
+                    let k = f64::from(m) * PI / a;
+                    for mode in modes(plate, m, count)? {
+                        let shape = &mode.shape;
+                        let averages = lanes
+                            .iter()
+                            .map(|&c| shape.patch_average(c, e / b).map(|f| f * sinc(k)))
+                            .collect::<Result<_, _>>()?;
+                        rows.push(LaneMode {
+                            omega: mode.omega,
+                            wavenumber: k,
+                            norm: shape.k(),
+                            shape: lanes.iter().map(|&c| shape.eval(c).value).collect(),
+                            load: averages,
+                        });
+                    }
+                }
+                rows.sort_by(|x, y| x.omega.total_cmp(&y.omega));
+            }
+            BridgeModel::Beam => {
+                let count =
+                    scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
+                let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
+                for m in 1..=count as u32 {
+                    let k = f64::from(m) * PI / a;
+                    rows.push(LaneMode {
+                        omega: k * k * speed_of_bending,
+                        wavenumber: k,
+                        norm: 0.5,
+                        shape: vec![1.0; lanes.len()],
+                        load: vec![sinc(k); lanes.len()],
+                    });
+                }
+            }
+        }
+        let per_lane = |pick: fn(&LaneMode) -> &Vec<f64>| {
+            (0..lanes.len())
+                .map(|l| rows.iter().map(|row| pick(row)[l]).collect())
+                .collect()
+        };
+        Ok(Self {
+            omega: rows.iter().map(|r| r.omega).collect(),
+            wavenumber: rows.iter().map(|r| r.wavenumber).collect(),
+            modal_mass: rows.iter().map(|r| rho_ab * r.norm).collect(),
+            shape: per_lane(|row| &row.shape),
+            load: per_lane(|row| &row.load),
+        })
+    }
+}
+
 /// The static influence lines of one point along the lane,
 /// `x₀/a ↦ (δ_D, δ_M)`.
 #[derive(Debug, Clone)]

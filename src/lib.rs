@@ -10,6 +10,7 @@ pub mod bridge;
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod coupled;
 pub mod crossing;
 mod error;
 pub mod output;

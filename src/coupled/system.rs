@@ -1,0 +1,401 @@
+//! [`MultiAxleSystem`]: the equations of [`super`] as `q'' = f(t, q, q')`
+//! over the state `[Φ_1 .. Φ_N, q_1 .. q_n]`, bridge modes first.
+
+use crate::Error;
+use crate::bridge::LaneModes;
+use crate::config::{ConfigError, Scenario, VehicleConfig};
+use rkn::DampedSecondOrderSystem;
+use vehicle::Vehicle;
+
+/// One wheel as the bridge and the vehicle see it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelCoupling {
+    /// The axle it belongs to.
+    pub axle: usize,
+    /// `d_w`: metres behind the front axle.
+    pub behind: f64,
+    /// `c_w / b`: its lane.
+    pub lane: f64,
+    /// `Y_j(c_w)` per mode.
+    pub shape: Vec<f64>,
+    /// `f_j(c_w) / (ρ a b K_j)` per mode: the modal acceleration per unit
+    /// force and unit `sin k_j x_w`.
+    pub load: Vec<f64>,
+    /// `e_w` over the vehicle's coordinates.
+    pub contact: Vec<f64>,
+    /// `k_w`.
+    pub stiffness: f64,
+    /// `c_w`.
+    pub damping: f64,
+    /// `F_w,static`.
+    pub static_load: f64,
+}
+
+/// The coupled equations of one crossing.
+#[derive(Debug, Clone)]
+pub struct MultiAxleSystem {
+    /// `p_j²`.
+    pub p2: Vec<f64>,
+    /// `2 ζ_j p_j`.
+    pub two_zeta_p: Vec<f64>,
+    /// `k_j`.
+    pub wavenumber: Vec<f64>,
+    /// The wheels, front axle first.
+    pub wheels: Vec<WheelCoupling>,
+    /// The vehicle's `M⁻¹`, `C` and `K` (rigid road), row-major.
+    mass_inverse: Vec<f64>,
+    damping: Vec<f64>,
+    stiffness: Vec<f64>,
+    /// The vehicle's number of coordinates.
+    pub vehicle_dofs: usize,
+    /// `v`, m/s.
+    pub speed: f64,
+    /// `x_0`: the front axle at `t = 0`, m.
+    pub start: f64,
+    /// `a`, m.
+    pub span: f64,
+    /// The vehicle's weight, N.
+    pub weight: f64,
+}
+
+impl MultiAxleSystem {
+    /// The system of `config`'s vehicle at `speed` on `scenario`'s bridge,
+    /// with damping ratio `zeta[j]` for each retained mode (by frequency).
+    pub fn new(
+        scenario: &Scenario,
+        config: &VehicleConfig,
+        speed: f64,
+        zeta: &dyn Fn(&[f64]) -> Vec<f64>,
+    ) -> Result<Self, Error> {
+        let assembled = Vehicle::new(&config.description, config.g)
+            .map_err(|e| Error::Config(ConfigError::Vehicle(e)))?;
+        let width = scenario.plate.width();
+        let lanes: Vec<f64> = assembled
+            .wheels
+            .iter()
+            .map(|w| config.lane + w.offset / width)
+            .collect();
+        let modes = LaneModes::build(scenario, &lanes, config.patch)?;
+        let n = assembled.dofs.len();
+        if n > MAX_VEHICLE_DOFS {
+            return Err(Error::Usage(format!(
+                "the vehicle has {n} degrees of freedom; at most {MAX_VEHICLE_DOFS} are supported"
+            )));
+        }
+        let wheels = assembled
+            .wheels
+            .iter()
+            .zip(lanes.iter().enumerate())
+            .map(|(wheel, (l, &lane))| WheelCoupling {
+                axle: wheel.axle,
+                behind: wheel.position,
+                lane,
+                shape: modes.shape[l].clone(),
+                load: modes.load[l]
+                    .iter()
+                    .zip(&modes.modal_mass)
+                    .map(|(f, m)| f / m)
+                    .collect(),
+                contact: wheel.contact.iter().copied().collect(),
+                stiffness: wheel.stiffness,
+                damping: wheel.damping,
+                static_load: wheel.static_load,
+            })
+            .collect();
+        let mass_inverse = assembled
+            .mass
+            .clone()
+            .try_inverse()
+            .expect("a vehicle's mass matrix is positive definite");
+        let row_major = |m: &nalgebra::DMatrix<f64>| m.transpose().iter().copied().collect();
+        let p2: Vec<f64> = modes.omega.iter().map(|p| p * p).collect();
+        let two_zeta_p = zeta(&modes.omega)
+            .iter()
+            .zip(&modes.omega)
+            .map(|(z, p)| 2.0 * z * p)
+            .collect();
+        Ok(Self {
+            p2,
+            two_zeta_p,
+            wavenumber: modes.wavenumber,
+            wheels,
+            mass_inverse: row_major(&mass_inverse),
+            damping: row_major(&assembled.damping),
+            stiffness: row_major(&assembled.stiffness),
+            vehicle_dofs: n,
+            speed,
+            start: config.start,
+            span: scenario.plate.span(),
+            weight: assembled.weight,
+        })
+    }
+
+    /// Whether any damper acts: the bridge's, a suspension's or a tyre's.
+    /// Undamped, the accelerations do not read the velocities, and the
+    /// adaptive RKN6(4) pair applies.
+    pub fn is_damped(&self) -> bool {
+        self.two_zeta_p.iter().any(|&c| c != 0.0)
+            || self.damping.iter().any(|&c| c != 0.0)
+            || self.wheels.iter().any(|w| w.damping != 0.0)
+    }
+
+    /// The number of bridge modes; the vehicle's coordinates follow them.
+    pub fn modes(&self) -> usize {
+        self.p2.len()
+    }
+
+    /// The time at which the last axle leaves `x = a`.
+    pub fn end_time(&self) -> f64 {
+        let last = self.wheels.iter().map(|w| w.behind).fold(0.0, f64::max);
+        (self.span + last - self.start) / self.speed
+    }
+
+    /// `x_w` of `wheel` at `t`.
+    pub fn wheel_position(&self, wheel: &WheelCoupling, t: f64) -> f64 {
+        self.start + self.speed * t - wheel.behind
+    }
+
+    /// `(r_w, r_w')` of `wheel` at `t`: the deck under it, or 0 off the deck.
+    pub fn deck_under(&self, wheel: &WheelCoupling, t: f64, q: &[f64], v: &[f64]) -> (f64, f64) {
+        let x = self.wheel_position(wheel, t);
+        if x > 0.0 && x < self.span {
+            self.deck_at(wheel, x, q, v)
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
+    /// `(r, r')` on `wheel`'s lane at `x`, from the modes.
+    fn deck_at(&self, wheel: &WheelCoupling, x: f64, q: &[f64], v: &[f64]) -> (f64, f64) {
+        let (mut r, mut rate) = (0.0, 0.0);
+        for j in 0..self.modes() {
+            let (s, c) = (self.wavenumber[j] * x).sin_cos();
+            let y = wheel.shape[j];
+            r += y * s * q[j];
+            rate += y * (s * v[j] + self.speed * self.wavenumber[j] * c * q[j]);
+        }
+        (r, rate)
+    }
+
+    /// Each wheel's contact force `F_w` at `t`, compression positive.
+    pub fn contact_forces(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        let n = self.modes();
+        for (wheel, force) in self.wheels.iter().zip(out.iter_mut()) {
+            let (r, rate) = self.deck_under(wheel, t, q, v);
+            *force = self.contact_force(wheel, &q[n..], &v[n..], r, rate);
+        }
+    }
+
+    fn contact_force(
+        &self,
+        wheel: &WheelCoupling,
+        qv: &[f64],
+        vv: &[f64],
+        r: f64,
+        rate: f64,
+    ) -> f64 {
+        let stretch = dot(&wheel.contact, qv) - r;
+        let stretch_rate = dot(&wheel.contact, vv) - rate;
+        wheel.static_load + wheel.stiffness * stretch + wheel.damping * stretch_rate
+    }
+
+    /// `out = −M_row · x` for each row of a row-major `n × n` matrix.
+    fn subtract_product(matrix: &[f64], x: &[f64], out: &mut [f64]) {
+        let n = x.len();
+        for (row, o) in matrix.chunks_exact(n).zip(out.iter_mut()) {
+            *o -= dot(row, x);
+        }
+    }
+}
+
+impl MultiAxleSystem {
+    /// Which wheels are on the deck at `t` (`0 < x_w < a`).
+    pub fn on_deck(&self, t: f64) -> Vec<bool> {
+        self.wheels
+            .iter()
+            .map(|w| {
+                let x = self.wheel_position(w, t);
+                x > 0.0 && x < self.span
+            })
+            .collect()
+    }
+
+    /// The spans of `[0, end_time]` between wheels entering or leaving the
+    /// deck, each with the wheels on it: within a span the equations are
+    /// smooth, so an integration restarts at each boundary and no step
+    /// straddles one.
+    pub fn segments(&self) -> Vec<(f64, f64, Vec<bool>)> {
+        let end = self.end_time();
+        let mut times = vec![0.0, end];
+        for wheel in &self.wheels {
+            for x in [0.0, self.span] {
+                let t = (x + wheel.behind - self.start) / self.speed;
+                if t > 0.0 && t < end {
+                    times.push(t);
+                }
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
+        times
+            .windows(2)
+            .map(|w| (w[0], w[1], self.on_deck(0.5 * (w[0] + w[1]))))
+            .collect()
+    }
+
+    /// The accelerations with the wheels `on` the deck.
+    pub fn accel_with(&self, on: &[bool], t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        let n = self.modes();
+        let nv = self.vehicle_dofs;
+        let (qv, vv) = (&q[n..], &v[n..]);
+        for j in 0..n {
+            out[j] = -self.p2[j] * q[j] - self.two_zeta_p[j] * v[j];
+        }
+        let mut force = [0.0; MAX_VEHICLE_DOFS];
+        let force = &mut force[..nv];
+        Self::subtract_product(&self.damping, vv, force);
+        Self::subtract_product(&self.stiffness, qv, force);
+        for (wheel, _) in self.wheels.iter().zip(on).filter(|(_, on)| **on) {
+            let x = self.wheel_position(wheel, t);
+            let (r, rate) = self.deck_at(wheel, x, q, v);
+            for (f, e) in force.iter_mut().zip(&wheel.contact) {
+                *f += e * (wheel.stiffness * r + wheel.damping * rate);
+            }
+            let contact = self.contact_force(wheel, qv, vv, r, rate);
+            for ((o, load), k) in out[..n].iter_mut().zip(&wheel.load).zip(&self.wavenumber) {
+                *o += contact * load * (k * x).sin();
+            }
+        }
+        for (i, o) in out[n..].iter_mut().enumerate() {
+            *o = dot(&self.mass_inverse[i * nv..(i + 1) * nv], force);
+        }
+    }
+}
+
+/// The largest number of vehicle coordinates the equations accept.
+pub const MAX_VEHICLE_DOFS: usize = 64;
+
+impl DampedSecondOrderSystem for MultiAxleSystem {
+    fn dimension(&self) -> usize {
+        self.modes() + self.vehicle_dofs
+    }
+
+    fn accel(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.accel_with(&self.on_deck(t), t, q, v, out);
+    }
+
+    fn velocity_dependent(&self) -> bool {
+        self.is_damped()
+    }
+}
+
+/// The system over one of its [`MultiAxleSystem::segments`]: the wheels on
+/// the deck fixed, so that the equations are smooth up to both ends.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment<'a> {
+    /// The crossing.
+    pub system: &'a MultiAxleSystem,
+    /// The wheels on the deck.
+    pub on: &'a [bool],
+}
+
+impl DampedSecondOrderSystem for Segment<'_> {
+    fn dimension(&self) -> usize {
+        self.system.dimension()
+    }
+
+    fn accel(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.system.accel_with(self.on, t, q, v, out);
+    }
+
+    fn velocity_dependent(&self) -> bool {
+        self.system.is_damped()
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config;
+    use crate::crossing::Crossing;
+    use rkn::SecondOrderSystem;
+
+    /// Fig. 11's bridge and load; the sprung mass as a `[vehicle]`.
+    fn fig11_both_ways() -> (Scenario, Scenario) {
+        let text = std::fs::read_to_string("configs/paper/fig11.toml").unwrap();
+        let paper = config::parse(&text, "fig11.toml", &[]).unwrap();
+        let bridge = &text[text.find("[bridge]").unwrap()..text.find("[load]").unwrap()];
+        let vehicle = format!(
+            "{bridge}\n[vehicle]\nspeed = 1.0\nlane = 0.45\npatch = 0.025\n\
+             [[vehicle.body]]\nmass = 18000.0\ncentre = 0.0\n\
+             [[vehicle.axle]]\nposition = 0.0\nsuspension_stiffness = 2.5e7\n\
+             [solver]\nm = [1, 2]\nn = 5\n"
+        );
+        let mut paper = paper;
+        paper.solver.harmonics = vec![1, 2];
+        (paper, config::parse(&vehicle, "vehicle.toml", &[]).unwrap())
+    }
+
+    /// The same accelerations as eqs. (7)-(8) in `crossing::CoupledSystem`,
+    /// for states drawn at random, on and off the deck.
+    #[test]
+    fn one_spring_and_mass_gives_the_papers_equations() {
+        let (paper, as_vehicle) = fig11_both_ways();
+        let crossing = Crossing::new(&paper).unwrap();
+        let sprung = crate::crossing::SprungMass {
+            mass: 18000.0,
+            omega2: 2.5e7 / 18000.0,
+            speed: 7.0,
+            initial_displacement: 0.0,
+            g: 9.81,
+        };
+        let reference = crossing.system(&sprung);
+        let config = as_vehicle.vehicle.as_ref().unwrap();
+        let system =
+            MultiAxleSystem::new(&as_vehicle, config, 7.0, &|p| vec![0.0; p.len()]).unwrap();
+        let n = system.modes();
+        assert_eq!(n, reference.modes());
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for trial in 0..50 {
+            let t = 20.0 / 7.0 * (trial as f64 + 0.5) / 50.0;
+            let q: Vec<f64> = (0..=n).map(|_| 1e-3 * uniform()).collect();
+            let v: Vec<f64> = (0..=n).map(|_| uniform()).collect();
+            let mut ours = vec![0.0; n + 1];
+            system.accel(t, &q, &v, &mut ours);
+            // The reference keeps its modes grouped by harmonic.
+            let mut slotted = vec![0.0; n + 1];
+            for (slot, &term) in reference.order.iter().enumerate() {
+                slotted[slot] = q[term];
+            }
+            slotted[n] = q[n];
+            let mut theirs = vec![0.0; n + 1];
+            reference.accel(t, &slotted, &mut theirs);
+            let scale = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (slot, &term) in reference.order.iter().enumerate() {
+                let d = (ours[term] - theirs[slot]).abs();
+                assert!(
+                    d <= 1e-13 * scale,
+                    "t {t}: mode {term}: {} against {}",
+                    ours[term],
+                    theirs[slot]
+                );
+            }
+            assert!(
+                (ours[n] - theirs[n]).abs() <= 1e-13 * scale,
+                "t {t}: z'' {} against {}",
+                ours[n],
+                theirs[n]
+            );
+        }
+    }
+}
