@@ -191,3 +191,68 @@ fn the_beam_cannot_roll_the_vehicle_and_the_plate_does() {
     );
     assert!(plate_roll > 1e-9, "plate: roll {plate_roll:e} rad");
 }
+
+/// After the last axle leaves, each mode of a damped bridge rings down as a
+/// damped oscillator, `Φ(τ) = e^{−ζpτ} (Φ₀ cos ω_d τ + (Φ₀' + ζpΦ₀)/ω_d sin ω_d τ)`
+/// with `ω_d = p sqrt(1 − ζ²)`; under Rayleigh damping each mode with its own
+/// `ζ_j = (α/p_j + β p_j)/2`, which equals the given ratio at the two lowest.
+#[test]
+fn a_damped_bridge_rings_down_as_its_modes_say() {
+    let scenario = config::load(
+        std::path::Path::new("configs/vehicles/quarter-car.toml"),
+        &[
+            "bridge.damping=0.02",
+            "bridge.damping_model=\"rayleigh\"",
+            "solver.n=3",
+            "vehicle.lane=0.2",
+        ]
+        .map(String::from),
+    )
+    .unwrap();
+    let config = scenario.vehicle.as_ref().unwrap();
+    let speed = 20.0;
+    let zeta = |p: &[f64]| scenario.damping.ratios(p);
+    let system = MultiAxleSystem::new(&scenario, config, speed, &zeta).unwrap();
+    let n = system.modes();
+    let p: Vec<f64> = system.p2.iter().map(|x| x.sqrt()).collect();
+    let ratios = scenario.damping.ratios(&p);
+    assert!((ratios[0] - 0.02).abs() < 1e-15 && (ratios[1] - 0.02).abs() < 1e-15);
+    assert!(ratios[2] > 0.02, "{ratios:?}");
+    let control = StepControl::Fixed { step: 1e-4 };
+    let end = integrate_crossing(&system, &RKN4, control, &mut rkn::Ignore).unwrap();
+    let off = vec![false; system.wheels.len()];
+    let free = bridgedyn::coupled::Segment {
+        system: &system,
+        on: &off,
+    };
+    let tau = 0.5;
+    let mut workspace = rkn::Workspace::new(end.q.len(), 4);
+    let t0 = system.end_time();
+    rkn::integrate(
+        &free,
+        &RKN4,
+        control,
+        t0,
+        t0 + tau,
+        &end.q,
+        &end.v,
+        &mut workspace,
+        &mut rkn::Ignore,
+    )
+    .unwrap();
+    for j in 0..n {
+        let (z, pj) = (system.two_zeta_p[j] / (2.0 * p[j]), p[j]);
+        assert!((z - ratios[j]).abs() < 1e-15);
+        let wd = pj * (1.0 - z * z).sqrt();
+        let (q0, v0) = (end.q[j], end.v[j]);
+        let expected = (-z * pj * tau).exp()
+            * (q0 * (wd * tau).cos() + (v0 + z * pj * q0) / wd * (wd * tau).sin());
+        let scale = q0.abs().max(v0.abs() / pj);
+        assert!(scale > 0.0, "mode {j} was not excited");
+        let got = workspace.q()[j];
+        assert!(
+            (got - expected).abs() <= 1e-9 * scale,
+            "mode {j}: {got:e} against {expected:e} (scale {scale:e})"
+        );
+    }
+}

@@ -1,8 +1,37 @@
 //! `[bridge]`: the orthotropic plate (`span`, `width`, `dx`, `dy`, `h`, `d1`,
 //! `rho`) and `model`, the theory applied to it.
 
-use super::{BridgeModel, ConfigError, RawBridge, display_number, out_of_range, positive};
+use super::{
+    BridgeDamping, BridgeModel, ConfigError, DampingModel, RawBridge, display_number, out_of_range,
+    positive,
+};
 use plate_modes::{ModeError, Plate};
+
+/// `bridge.damping` (a ratio of critical in `[0, 1)`, default 0) and
+/// `bridge.damping_model` (`"modal"`, default, or `"rayleigh"`).
+pub(super) fn validate_damping(bridge: &RawBridge) -> Result<BridgeDamping, ConfigError> {
+    let ratio = bridge.damping.unwrap_or(0.0);
+    if !(0.0..1.0).contains(&ratio) {
+        return Err(out_of_range(
+            "bridge.damping",
+            display_number(ratio),
+            "must be a damping ratio in [0, 1) (e.g. 0.02 for 2% of critical)",
+        ));
+    }
+    let model = match bridge.damping_model.as_deref() {
+        None | Some("modal") => DampingModel::Modal,
+        Some("rayleigh") => DampingModel::Rayleigh,
+        Some(other) => {
+            return Err(out_of_range(
+                "bridge.damping_model",
+                format!("{other:?}"),
+                "must be \"modal\" (the same ratio for every mode) or \"rayleigh\" (C = αM + βK \
+                 matched at the two lowest frequencies)",
+            ));
+        }
+    };
+    Ok(BridgeDamping { ratio, model })
+}
 
 /// `[bridge]`: the plate and the theory applied to it.
 pub(super) fn validate_bridge(bridge: RawBridge) -> Result<(Plate, BridgeModel), ConfigError> {

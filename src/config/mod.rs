@@ -124,6 +124,8 @@ struct RawOutput {
 #[serde(deny_unknown_fields)]
 struct RawBridge {
     model: Option<String>,
+    damping: Option<f64>,
+    damping_model: Option<String>,
     span: Option<f64>,
     width: Option<f64>,
     dx: Option<f64>,
@@ -216,6 +218,47 @@ pub enum BridgeModel {
     Beam,
 }
 
+/// How the bridge is damped: `bridge.damping`, a ratio of critical
+/// (default 0), applied as `bridge.damping_model` says.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeDamping {
+    /// `ζ`, in `[0, 1)`.
+    pub ratio: f64,
+    /// `"modal"` (default) or `"rayleigh"`.
+    pub model: DampingModel,
+}
+
+/// The two ways `bridge.damping` applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DampingModel {
+    /// The same ratio for every mode.
+    Modal,
+    /// VBI-2D's `C = αM + βK` with `α, β` matched to `ζ` at the two lowest
+    /// retained frequencies, so mode `j` gets `(α/ω_j + β ω_j)/2`.
+    Rayleigh,
+}
+
+impl BridgeDamping {
+    /// `ζ_j` for the retained frequencies `omega` (any order).
+    pub fn ratios(&self, omega: &[f64]) -> Vec<f64> {
+        match self.model {
+            DampingModel::Modal => vec![self.ratio; omega.len()],
+            DampingModel::Rayleigh => {
+                let mut sorted = omega.to_vec();
+                sorted.sort_by(f64::total_cmp);
+                let (w1, w2) = match sorted.as_slice() {
+                    [] => return Vec::new(),
+                    [w] => (*w, *w),
+                    [w1, w2, ..] => (*w1, *w2),
+                };
+                let alpha = 2.0 * self.ratio * w1 * w2 / (w1 + w2);
+                let beta = 2.0 * self.ratio / (w1 + w2);
+                omega.iter().map(|w| 0.5 * (alpha / w + beta * w)).collect()
+            }
+        }
+    }
+}
+
 /// The time integration of `[solver]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integration {
@@ -270,6 +313,8 @@ pub struct Scenario {
     pub plate: Plate,
     /// `bridge.model`: `"plate"` (default) or `"beam"`.
     pub model: BridgeModel,
+    /// `bridge.damping` and `bridge.damping_model`.
+    pub damping: BridgeDamping,
     /// The configuration after the overrides, as TOML, for the record.
     pub resolved: String,
     /// `sweep.grid`: the grids `bridgedyn sweep` uses when none is given on
@@ -289,6 +334,14 @@ impl Scenario {
     /// The paper's sprung load that `run`, `sweep` and `check` integrate:
     /// `[load]`'s, or a `[vehicle]` that is one spring and mass.
     pub fn sprung_load(&self) -> Result<Vehicle, ConfigError> {
+        if self.damping.ratio > 0.0 {
+            return Err(out_of_range(
+                "bridge.damping",
+                display_number(self.damping.ratio),
+                "the paper's crossing has an undamped bridge: a damped bridge is integrated \
+                 only by the multi-axle crossing, which is not implemented yet; give 0",
+            ));
+        }
         if let Some(vehicle) = self.load.vehicle {
             return Ok(vehicle);
         }
@@ -499,7 +552,9 @@ pub fn display_number(value: f64) -> String {
 
 /// The validated scenario: each section by its own module.
 fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
-    let (plate, model) = bridge::validate_bridge(raw.bridge.unwrap_or_default())?;
+    let raw_bridge = raw.bridge.unwrap_or_default();
+    let damping = bridge::validate_damping(&raw_bridge)?;
+    let (plate, model) = bridge::validate_bridge(raw_bridge)?;
     let solver = solver::validate_solver(raw.solver.unwrap_or_default())?;
     if raw.load.is_some() && raw.vehicle.is_some() {
         return Err(out_of_range(
@@ -525,6 +580,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         title: raw.title,
         plate,
         model,
+        damping,
         resolved: String::new(),
         sweep_grids: raw.sweep.and_then(|s| s.grid).unwrap_or_default(),
         load,
