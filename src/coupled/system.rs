@@ -40,6 +40,10 @@ pub struct MultiAxleSystem {
     pub two_zeta_p: Vec<f64>,
     /// `k_j`.
     pub wavenumber: Vec<f64>,
+    /// Each mode's index into `harmonics`.
+    harmonic_of_mode: Vec<usize>,
+    /// The distinct `k_j`, so that each `sin k x` is evaluated once per wheel.
+    harmonics: Vec<f64>,
     /// The wheels, front axle first.
     pub wheels: Vec<WheelCoupling>,
     /// The vehicle's `M⁻¹`, `C` and `K` (rigid road), row-major.
@@ -114,10 +118,20 @@ impl MultiAxleSystem {
             .zip(&modes.omega)
             .map(|(z, p)| 2.0 * z * p)
             .collect();
+        let mut harmonics: Vec<f64> = modes.wavenumber.clone();
+        harmonics.sort_by(f64::total_cmp);
+        harmonics.dedup();
+        let harmonic_of_mode = modes
+            .wavenumber
+            .iter()
+            .map(|k| harmonics.iter().position(|h| h == k).expect("listed"))
+            .collect();
         Ok(Self {
             p2,
             two_zeta_p,
             wavenumber: modes.wavenumber,
+            harmonic_of_mode,
+            harmonics,
             wheels,
             mass_inverse: row_major(&mass_inverse),
             damping: row_major(&assembled.damping),
@@ -167,9 +181,14 @@ impl MultiAxleSystem {
 
     /// `(r, r')` on `wheel`'s lane at `x`, from the modes.
     fn deck_at(&self, wheel: &WheelCoupling, x: f64, q: &[f64], v: &[f64]) -> (f64, f64) {
+        let trig = Trig::at(&self.harmonics, x);
+        self.deck_with(wheel, &trig, q, v)
+    }
+
+    fn deck_with(&self, wheel: &WheelCoupling, trig: &Trig, q: &[f64], v: &[f64]) -> (f64, f64) {
         let (mut r, mut rate) = (0.0, 0.0);
         for j in 0..self.modes() {
-            let (s, c) = (self.wavenumber[j] * x).sin_cos();
+            let (s, c) = trig.get(self.harmonic_of_mode[j], self.wavenumber[j]);
             let y = wheel.shape[j];
             r += y * s * q[j];
             rate += y * (s * v[j] + self.speed * self.wavenumber[j] * c * q[j]);
@@ -256,18 +275,48 @@ impl MultiAxleSystem {
         Self::subtract_product(&self.damping, vv, force);
         Self::subtract_product(&self.stiffness, qv, force);
         for (wheel, _) in self.wheels.iter().zip(on).filter(|(_, on)| **on) {
-            let x = self.wheel_position(wheel, t);
-            let (r, rate) = self.deck_at(wheel, x, q, v);
+            let trig = Trig::at(&self.harmonics, self.wheel_position(wheel, t));
+            let (r, rate) = self.deck_with(wheel, &trig, q, v);
             for (f, e) in force.iter_mut().zip(&wheel.contact) {
                 *f += e * (wheel.stiffness * r + wheel.damping * rate);
             }
             let contact = self.contact_force(wheel, qv, vv, r, rate);
-            for ((o, load), k) in out[..n].iter_mut().zip(&wheel.load).zip(&self.wavenumber) {
-                *o += contact * load * (k * x).sin();
+            let modes = out[..n]
+                .iter_mut()
+                .zip(&wheel.load)
+                .zip(&self.harmonic_of_mode);
+            for (((o, load), &h), &k) in modes.zip(&self.wavenumber) {
+                *o += contact * load * trig.get(h, k).0;
             }
         }
         for (i, o) in out[n..].iter_mut().enumerate() {
             *o = dot(&self.mass_inverse[i * nv..(i + 1) * nv], force);
+        }
+    }
+}
+
+/// `(sin k x, cos k x)` of each distinct harmonic at one wheel, cached for
+/// the first [`Trig::CACHED`] harmonics (the rest are evaluated on demand).
+struct Trig {
+    x: f64,
+    values: [(f64, f64); Trig::CACHED],
+}
+
+impl Trig {
+    const CACHED: usize = 32;
+
+    fn at(harmonics: &[f64], x: f64) -> Self {
+        let mut values = [(0.0, 0.0); Self::CACHED];
+        for (v, k) in values.iter_mut().zip(harmonics) {
+            *v = (k * x).sin_cos();
+        }
+        Self { x, values }
+    }
+
+    fn get(&self, harmonic: usize, k: f64) -> (f64, f64) {
+        match self.values.get(harmonic) {
+            Some(v) => *v,
+            None => (k * self.x).sin_cos(),
         }
     }
 }

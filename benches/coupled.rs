@@ -1,0 +1,53 @@
+//! The coupled multi-axle equations (`bridgedyn::coupled`): the 40 t
+//! tractor-semitrailer (8 DOF, 5 wheels) crossing the beam-and-slab bridge at
+//! 20 m/s on the centre lane, integrated by RKN4 span by span. `crossing` at
+//! a tenth of the shortest period among the bridge's and the vehicle's
+//! modes; `modes_N` over 5, 15 and 45 modes at one step for all three (a
+//! tenth of the 45-mode system's shortest period), to show the cost per step
+//! growing with modes × wheels.
+
+use bridgedyn::config;
+use bridgedyn::coupled::{MultiAxleSystem, integrate_crossing};
+use criterion::{Criterion, criterion_group, criterion_main};
+use rkn::{Ignore, StepControl, tableau::RKN4};
+use std::hint::black_box;
+use std::path::Path;
+
+fn system(harmonics: &str) -> MultiAxleSystem {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
+    let scenario = config::load(&path, &[format!("solver.m={harmonics}")]).unwrap();
+    let vehicle = scenario.vehicle.as_ref().unwrap();
+    let zeta = |p: &[f64]| vec![0.0; p.len()];
+    MultiAxleSystem::new(&scenario, vehicle, 20.0, &zeta).unwrap()
+}
+
+fn bench_coupled(c: &mut Criterion) {
+    let tractor = system("[1, 2, 3]");
+    let highest_bridge = tractor.p2.iter().fold(0.0f64, |m, p2| m.max(p2.sqrt()));
+    let highest_vehicle = 2.0 * std::f64::consts::PI * 12.127_094; // `bridgedyn vehicle`
+    let step = 0.1 * 2.0 * std::f64::consts::PI / highest_bridge.max(highest_vehicle);
+    let control = StepControl::Fixed { step };
+    c.bench_function("coupled/tractor_semitrailer_m1to3_n5_step_0.1", |b| {
+        b.iter(|| integrate_crossing(black_box(&tractor), &RKN4, control, &mut Ignore).unwrap())
+    });
+    let all = [
+        (5, "[1]"),
+        (15, "[1, 2, 3]"),
+        (45, "[1, 2, 3, 4, 5, 6, 7, 8, 9]"),
+    ];
+    let widest = system(all[2].1);
+    let highest = widest.p2.iter().fold(0.0f64, |m, p2| m.max(p2.sqrt()));
+    let control = StepControl::Fixed {
+        step: 0.1 * 2.0 * std::f64::consts::PI / highest,
+    };
+    for (modes, harmonics) in all {
+        let system = system(harmonics);
+        c.bench_function(&format!("coupled/modes_{modes}_same_step"), |b| {
+            b.iter(|| integrate_crossing(black_box(&system), &RKN4, control, &mut Ignore).unwrap())
+        });
+    }
+}
+
+criterion_group!(benches, bench_coupled);
+criterion_main!(benches);
