@@ -76,6 +76,21 @@ pub enum Error {
         suggested: String,
     },
 
+    /// A multi-axle crossing's step too long for RKN4 and its estimate.
+    #[error(
+        "solver.step = {step}: the step is {seconds:.3e} s and the highest frequency of the \
+         bridge's modes and the vehicle's is {frequency:.4e} rad/s, so h·ω = {product:.3} but \
+         an accurate integration and error estimate need h·ω <= 1; use solver.step <= \
+         {largest}, e.g. 0.1 (a tenth of the shortest period, the paper's rule)"
+    )]
+    StepTooLong {
+        step: String,
+        seconds: f64,
+        frequency: f64,
+        product: f64,
+        largest: String,
+    },
+
     /// Some cases of a sweep failed; the outputs hold every case, the failed
     /// ones marked.
     #[error(
@@ -152,6 +167,7 @@ impl Error {
             | Self::VerificationFailed { .. }
             | Self::Inaccurate { .. }
             | Self::UnstableStep { .. }
+            | Self::StepTooLong { .. }
             | Self::NonReciprocal { .. } => exit::NUMERICAL,
             Self::CasesFailed { exit_code, .. } => *exit_code,
             Self::Modes(_) => exit::USAGE,

@@ -249,26 +249,32 @@ fn bad_vehicles_are_refused_by_key() {
     );
 }
 
-/// Until the coupled multi-axle run exists, a vehicle it cannot integrate
-/// is refused before any output is written.
+/// The multi-axle run writes no MCAP yet: `-o` is refused before any
+/// output is written, and `--summary` is written whole.
 #[test]
-fn a_vehicle_the_run_cannot_integrate_is_refused_without_output() {
-    let out = scratch_dir("cli_vehicle").join("semi.mcap");
-    let _ = std::fs::remove_file(&out);
+fn a_multi_axle_run_refuses_mcap_and_writes_its_summary() {
+    let dir = scratch_dir("cli_vehicle");
+    let (mcap, summary) = (dir.join("semi.mcap"), dir.join("semi.json"));
+    let _ = std::fs::remove_file(&mcap);
+    let _ = std::fs::remove_file(&summary);
+    let config = "configs/vehicles/tractor-semitrailer.toml";
     refused(
-        &[
-            "run",
-            "configs/vehicles/tractor-semitrailer.toml",
-            "-o",
-            out.to_str().unwrap(),
-        ],
-        &[
-            "2 bodies and 5 axles",
-            "not implemented yet",
-            "bridgedyn vehicle",
-        ],
+        &["run", config, "-o", mcap.to_str().unwrap()],
+        &["-o", "not written yet", "--summary"],
     );
-    assert!(!out.exists());
+    assert!(!mcap.exists());
+    let out = bridgedyn()
+        .args(["run", config, "--summary", summary.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(written["axles"].as_array().unwrap().len(), 5);
+    assert_eq!(written["vehicle"]["dofs"].as_array().unwrap().len(), 8);
 }
 
 #[test]

@@ -4,6 +4,7 @@ pub mod check;
 pub mod modes;
 pub mod plot;
 pub mod run;
+pub mod run_vehicle;
 pub mod statics;
 pub mod sweep;
 pub mod vehicle;

@@ -64,6 +64,14 @@ pub fn write_run_mcap<W: std::io::Write + std::io::Seek>(
 
 /// Runs `bridgedyn run`.
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
+    {
+        let scenario = config::load(&args.config.config, &args.config.overrides)?;
+        if let (Some(vehicle), None) = (&scenario.vehicle, scenario.load.vehicle)
+            && vehicle.speed.is_some()
+        {
+            return super::run_vehicle::run(args, &scenario, vehicle, out);
+        }
+    }
     let mut outputs = Transaction::new([&args.config.config]);
     let mut mcap = args
         .output

@@ -387,17 +387,16 @@ fn paper_sprung_mass(config: &VehicleConfig) -> Option<(f64, f64)> {
     }
 }
 
-/// Why `run` cannot integrate this `[vehicle]` yet.
+/// Why `sweep` and `check` cannot integrate this `[vehicle]` yet.
 pub(super) fn not_yet_runnable(config: &VehicleConfig) -> ConfigError {
     let reason = if config.speed.is_none() {
         "it has no speed: give vehicle.speed (m/s) or vehicle.speed_parameter".to_string()
     } else {
         format!(
-            "crossings are integrated for the paper's one spring and mass (one body on one \
-             axle with one wheel, no unsprung mass, no damping, vehicle.start = 0); this one \
-             has {} bodies and {} axles. Multi-axle, damped and approach-road crossings are \
-             not implemented yet; `bridgedyn vehicle` reports this vehicle's loads and \
-             frequencies",
+            "this vehicle has {} bodies and {} axles: `bridgedyn run` integrates its multi-axle \
+             crossing, but `sweep` and `check` integrate only the paper's one spring and mass \
+             (one body on one axle with one wheel, no unsprung mass, no damping, \
+             vehicle.start = 0) so far",
             config.description.bodies.len(),
             config.description.axles.len()
         )

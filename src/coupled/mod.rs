@@ -20,8 +20,16 @@
 //! eqs. (7)-(8) exactly ([`crate::crossing::CoupledSystem`]).
 
 mod integrate;
+mod peaks;
+mod run;
+mod statics;
+mod summary;
 mod system;
 
 pub use integrate::{CrossingEnd, integrate_crossing};
+pub use peaks::{Maxima, Maximum};
+pub use run::{Layout, VehicleCrossing, VehiclePeaks, VehicleRun};
+pub use statics::{LaneStatics, StaticExtreme};
+pub use summary::{AxleSummary, Extreme, PointSummary, VehicleInfo, VehicleSummary};
 
 pub use system::{MAX_VEHICLE_DOFS, MultiAxleSystem, Segment, WheelCoupling};

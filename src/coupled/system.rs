@@ -196,6 +196,20 @@ impl MultiAxleSystem {
         (r, rate)
     }
 
+    /// Each wheel's contact force at `t` with the wheels `on` the deck (the
+    /// others on the rigid road).
+    pub fn contact_forces_with(&self, on: &[bool], t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        let n = self.modes();
+        for ((wheel, force), &on) in self.wheels.iter().zip(out.iter_mut()).zip(on) {
+            let (r, rate) = if on {
+                self.deck_at(wheel, self.wheel_position(wheel, t), q, v)
+            } else {
+                (0.0, 0.0)
+            };
+            *force = self.contact_force(wheel, &q[n..], &v[n..], r, rate);
+        }
+    }
+
     /// Each wheel's contact force `F_w` at `t`, compression positive.
     pub fn contact_forces(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
         let n = self.modes();

@@ -1,0 +1,508 @@
+//! One multi-axle crossing, with the responses at the midspan points by the
+//! mode-acceleration split (eqs. 9-17 of the seed), now with a damped
+//! bridge and many wheels:
+//!
+//! $$ W_i = \frac{a^2}{D_x} \sum_{w \,\text{on the deck}} F_w\, δ_D^{(c_w)}(x_w/a)
+//!        - \sum_j \frac{Φ_j'' + 2ζ_j p_j Φ_j'}{p_j^2}\, Y_j(y_i) \sin\frac{k_j a}{2}, $$
+//!
+//! and `M_i` likewise with `δ_M` and the modal moments. The static part is
+//! the whole bridge's response to the current wheel forces; the sum holds
+//! the retained modes' inertia and damping.
+//!
+//! **The error estimate.** The crossing is integrated by RKN4 at the step
+//! `h`, which the run reports, and again at `h/2`, a companion more accurate
+//! than the run. Each peak's estimate is `2 |P_h − P_{h/2}|`: the difference
+//! is the run's error less the companion's, and the companion's is a
+//! sixteenth of the run's in RKN4's asymptotic range and still smaller
+//! outside it, so twice the difference covers the run's error as long as
+//! the companion's is below half of it. (A companion coarser than the run,
+//! tried first for the paper's crossing, fell short: section 8 of
+//! `docs/model.md`.) To it are added the sampling's refinement, the static
+//! lines' error bounds; an estimate is never below [`RESOLUTION`] of its
+//! unit.
+
+use super::peaks::{Maxima, Maximum};
+use super::statics::{LaneStatics, StaticExtreme};
+use super::{MultiAxleSystem, integrate_crossing};
+use crate::Error;
+use crate::bridge::ModalBasis;
+use crate::config::{Scenario, VehicleConfig, VehicleSpeed};
+use rkn::{DampedSecondOrderSystem, Flow, Step, StepControl, tableau::RKN4};
+use std::f64::consts::PI;
+
+/// The finest relative error the step-halving comparison claims: where the
+/// run and its companion agree closer than this, their errors need not
+/// shrink in step with `h⁴` (two rival peaks, errors of both signs), so a
+/// smaller difference is not evidence of a smaller error.
+const RESOLUTION: f64 = 1e-6;
+/// Samples per step of the dense output.
+const SAMPLES_PER_STEP: usize = 8;
+/// Front-axle positions sampled for a static extreme.
+const STATIC_SAMPLES: usize = 4000;
+
+/// A multi-axle crossing, ready to run.
+pub struct VehicleCrossing {
+    /// The coupled equations.
+    pub system: MultiAxleSystem,
+    /// Each wheel's lines at each point.
+    pub statics: LaneStatics,
+    /// `y/b` of the output points.
+    pub points: Vec<f64>,
+    /// `[point][mode]`: `Y_j(y_i) sin(k_j a/2) / p_j²`.
+    deflection_inertia: Vec<Vec<f64>>,
+    /// `[point][mode]`: the modal moment over `p_j²`.
+    moment_inertia: Vec<Vec<f64>>,
+    /// `a² / D_x`.
+    deflection_unit: f64,
+    /// The static extremes `(S_D, S_M)` per point.
+    pub references: Vec<(StaticExtreme, StaticExtreme)>,
+    /// The static load of each axle, N.
+    pub axle_loads: Vec<f64>,
+    /// The axles' positions behind the front axle, m.
+    pub axle_positions: Vec<f64>,
+    /// The RKN4 step.
+    pub step: f64,
+}
+
+/// The peaks of one crossing at one step.
+#[derive(Debug, Clone)]
+pub struct VehiclePeaks {
+    /// Every quantity's maximum, in the order of [`Layout`].
+    pub maxima: Vec<Maximum>,
+    /// Accepted steps.
+    pub steps: usize,
+    /// The first time the total linear contact force of a wheel went below 0.
+    pub contact_lost: Option<f64>,
+}
+
+/// The order of the followed quantities: the total force `max, −min`;
+/// each axle's `max, −min`; each point's `W, −W, M, −M`.
+#[derive(Debug, Clone, Copy)]
+pub struct Layout {
+    /// Number of axles.
+    pub axles: usize,
+    /// Number of points.
+    pub points: usize,
+}
+
+impl Layout {
+    /// The total count.
+    pub fn count(&self) -> usize {
+        2 + 2 * self.axles + 4 * self.points
+    }
+    /// Index of axle `j`'s maximum.
+    pub fn axle(&self, j: usize) -> usize {
+        2 + 2 * j
+    }
+    /// Index of point `i`'s largest deflection.
+    pub fn point(&self, i: usize) -> usize {
+        2 + 2 * self.axles + 4 * i
+    }
+}
+
+impl VehicleCrossing {
+    /// Sets up the crossing of `scenario`'s `[vehicle]`.
+    pub fn new(
+        scenario: &Scenario,
+        config: &VehicleConfig,
+        step_fraction: f64,
+    ) -> Result<Self, Error> {
+        let basis = ModalBasis::build(scenario)?;
+        let speed =
+            match config.speed {
+                Some(VehicleSpeed::Physical(v)) => v,
+                Some(VehicleSpeed::Parameter(alpha)) => {
+                    scenario.plate.span() * alpha * basis.fundamental / PI
+                }
+                None => return Err(Error::Usage(
+                    "vehicle.speed is missing: give vehicle.speed (m/s) or vehicle.speed_parameter"
+                        .into(),
+                )),
+            };
+        let zeta = |p: &[f64]| scenario.damping.ratios(p);
+        let system = MultiAxleSystem::new(scenario, config, speed, &zeta)?;
+        let lanes: Vec<f64> = system.wheels.iter().map(|w| w.lane).collect();
+        let statics = LaneStatics::new(scenario, &lanes, config.patch)?;
+        let (deflection_inertia, moment_inertia) = point_inertia(&basis, &system);
+        let plate = &scenario.plate;
+        let deflection_unit = plate.span() * plate.span() / plate.dx();
+        let vehicle = vehicle::Vehicle::new(&config.description, config.g)
+            .map_err(|e| Error::Config(crate::config::ConfigError::Vehicle(e)))?;
+        let shortest = shortest_period(&system, &vehicle);
+        let step = step_fraction * shortest;
+        let product = step * 2.0 * PI / shortest;
+        if product > 1.0 {
+            return Err(Error::StepTooLong {
+                step: crate::config::display_number(step_fraction),
+                seconds: step,
+                frequency: 2.0 * PI / shortest,
+                product,
+                largest: crate::crossing::schedule::round_down(1.0 / (2.0 * PI)),
+            });
+        }
+        let mut crossing = Self {
+            system,
+            statics,
+            points: scenario.output.points.clone(),
+            deflection_inertia,
+            moment_inertia,
+            deflection_unit,
+            references: Vec::new(),
+            axle_loads: vehicle.static_axle_loads(),
+            axle_positions: config
+                .description
+                .axles
+                .iter()
+                .map(|a| a.position)
+                .collect(),
+            step,
+        };
+        crossing.references = crossing.static_references();
+        Ok(crossing)
+    }
+
+    /// The followed quantities' layout.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            axles: self.axle_loads.len(),
+            points: self.points.len(),
+        }
+    }
+
+    fn static_references(&self) -> Vec<(StaticExtreme, StaticExtreme)> {
+        let a = self.system.span;
+        let behind: Vec<f64> = self.system.wheels.iter().map(|w| w.behind / a).collect();
+        let forces: Vec<f64> = self.system.wheels.iter().map(|w| w.static_load).collect();
+        (0..self.points.len())
+            .map(|i| {
+                let (d, m) = self.statics.extremes(i, &behind, &forces, STATIC_SAMPLES);
+                let scale = |e: StaticExtreme, unit: f64| StaticExtreme {
+                    value: e.value * unit,
+                    x: e.x,
+                    error: e.error * unit,
+                };
+                (scale(d, self.deflection_unit), m)
+            })
+            .collect()
+    }
+
+    /// Integrates the crossing at `step` and follows every quantity.
+    pub fn peaks(&self, step: f64) -> Result<VehiclePeaks, Error> {
+        let layout = self.layout();
+        let mut maxima = Maxima::new(layout.count());
+        let mut sampler = Sampler::new(self);
+        let mut contact_lost = None;
+        let mut boundaries: Vec<f64> = self.system.segments().iter().map(|s| s.0).collect();
+        boundaries.push(self.system.end_time());
+        let marks = Marks {
+            boundaries,
+            kinks: self.kink_times(),
+        };
+        let mut observer = |s: &Step<'_>| {
+            sampler.observe_step(self, s, &marks, &mut maxima, &mut contact_lost);
+            Flow::Continue
+        };
+        let end = integrate_crossing(
+            &self.system,
+            &RKN4,
+            StepControl::Fixed { step },
+            &mut observer,
+        )
+        .map_err(Error::Integration)?;
+        Ok(VehiclePeaks {
+            maxima: maxima.finish(),
+            steps: end.accepted,
+            contact_lost,
+        })
+    }
+
+    /// When a wheel passes a kink of its static lines (the midspan, for the
+    /// moment under a patch).
+    fn kink_times(&self) -> Vec<f64> {
+        let a = self.system.span;
+        let mut times = Vec::new();
+        for (w, wheel) in self.system.wheels.iter().enumerate() {
+            let lane = self.statics.lane_of_wheel[w];
+            for point in &self.statics.lines[lane] {
+                for b in point.lines.breakpoints() {
+                    times.push((b * a + wheel.behind - self.system.start) / self.system.speed);
+                }
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
+    }
+
+    /// Every quantity at one instant, into `out`; `forces` is scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn quantities(
+        &self,
+        on: &[bool],
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        acc: &[f64],
+        forces: &mut [f64],
+        positions: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let system = &self.system;
+        let layout = self.layout();
+        system.contact_forces_with(on, t, q, v, forces);
+        let total: f64 = forces.iter().sum::<f64>() / system.weight;
+        out[0] = total;
+        out[1] = -total;
+        for (j, &load) in self.axle_loads.iter().enumerate() {
+            let of_axle = || {
+                system
+                    .wheels
+                    .iter()
+                    .zip(forces.iter())
+                    .zip(on)
+                    .filter(|((w, _), _)| w.axle == j)
+            };
+            let on = of_axle().any(|(_, &on)| on);
+            let force: f64 = of_axle().map(|((_, f), _)| f).sum();
+            let k = layout.axle(j);
+            out[k] = if on { force / load } else { f64::NAN };
+            out[k + 1] = if on { -force / load } else { f64::NAN };
+        }
+        for (p, wheel) in positions.iter_mut().zip(&system.wheels) {
+            *p = system.wheel_position(wheel, t) / system.span;
+        }
+        let n = system.modes();
+        for i in 0..self.points.len() {
+            let (sd, sm) = self.statics.response_with(on, i, positions, forces);
+            let inertia = |shape: &[f64]| -> f64 {
+                (0..n)
+                    .map(|j| (acc[j] + system.two_zeta_p[j] * v[j]) * shape[j])
+                    .sum()
+            };
+            let w = self.deflection_unit * sd - inertia(&self.deflection_inertia[i]);
+            let m = sm - inertia(&self.moment_inertia[i]);
+            let k = layout.point(i);
+            out[k..k + 4].copy_from_slice(&[w, -w, m, -m]);
+        }
+    }
+}
+
+/// Scratch for sampling the steps.
+struct Sampler {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    acc: Vec<f64>,
+    forces: Vec<f64>,
+    positions: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Sampler {
+    fn new(crossing: &VehicleCrossing) -> Self {
+        let n = crossing.system.dimension();
+        let wheels = crossing.system.wheels.len();
+        Self {
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            acc: vec![0.0; n],
+            forces: vec![0.0; wheels],
+            positions: vec![0.0; wheels],
+            values: vec![0.0; crossing.layout().count()],
+        }
+    }
+
+    fn observe_step(
+        &mut self,
+        crossing: &VehicleCrossing,
+        step: &Step<'_>,
+        marks: &Marks,
+        maxima: &mut Maxima,
+        contact_lost: &mut Option<f64>,
+    ) {
+        let h = step.t1 - step.t0;
+        let on = crossing.system.on_deck(0.5 * (step.t0 + step.t1));
+        // A span's first step is sampled from its start; later steps from
+        // their first interior point (the last step sampled the rest).
+        let starts_span = marks.boundaries.contains(&step.t0);
+        let first = usize::from(!starts_span);
+        let inside = marks
+            .kinks
+            .iter()
+            .copied()
+            .filter(|&t| t > step.t0 && t < step.t1);
+        let mut times: Vec<(f64, bool)> = (first..=SAMPLES_PER_STEP)
+            .map(|k| (step.t0 + h * k as f64 / SAMPLES_PER_STEP as f64, false))
+            .chain(inside.map(|t| (t, true)))
+            .collect();
+        times.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (t, kink) in times {
+            if t == step.t1 {
+                self.q.copy_from_slice(step.q1);
+                self.v.copy_from_slice(step.v1);
+                self.acc.copy_from_slice(step.a1);
+            } else {
+                step.interpolate(t, &mut self.q, &mut self.v);
+                crossing
+                    .system
+                    .accel_with(&on, t, &self.q, &self.v, &mut self.acc);
+            }
+            crossing.quantities(
+                &on,
+                t,
+                &self.q,
+                &self.v,
+                &self.acc,
+                &mut self.forces,
+                &mut self.positions,
+                &mut self.values,
+            );
+            if contact_lost.is_none() && self.forces.iter().any(|&f| f < 0.0) {
+                *contact_lost = Some(t);
+            }
+            let at_boundary = marks.boundaries.contains(&t);
+            maxima.observe(
+                t,
+                &self.values,
+                kink || at_boundary,
+                at_boundary && t == step.t0,
+            );
+        }
+    }
+}
+
+/// Where the responses are not smooth: the spans' boundaries (a wheel
+/// entering or leaving) and the static lines' kinks.
+struct Marks {
+    boundaries: Vec<f64>,
+    kinks: Vec<f64>,
+}
+
+/// `Y_j(y_i) sin(k_j a/2) / p_j²` and the modal moment over `p_j²`, per
+/// point, in the system's mode order (both sort the modes by frequency).
+fn point_inertia(basis: &ModalBasis, system: &MultiAxleSystem) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let points = basis.terms.first().map_or(0, |t| t.deflection_shape.len());
+    let per_point = |shape: &dyn Fn(&crate::bridge::ModalTerm) -> &Vec<f64>| {
+        (0..points)
+            .map(|i| {
+                basis
+                    .terms
+                    .iter()
+                    .zip(&system.p2)
+                    .map(|(t, p2)| shape(t)[i] / p2)
+                    .collect()
+            })
+            .collect()
+    };
+    (
+        per_point(&|t| &t.deflection_shape),
+        per_point(&|t| &t.moment_shape),
+    )
+}
+
+/// The shortest period among the bridge's modes and the vehicle's own.
+fn shortest_period(system: &MultiAxleSystem, vehicle: &vehicle::Vehicle) -> f64 {
+    let bridge = system.p2.iter().fold(0.0f64, |m, p2| m.max(p2.sqrt()));
+    let own = vehicle.frequencies_hz().last().copied().unwrap_or(0.0) * 2.0 * PI;
+    2.0 * PI / bridge.max(own)
+}
+
+/// A multi-axle crossing's peaks at the finer step, each with its estimate.
+#[derive(Debug, Clone)]
+pub struct VehicleRun {
+    /// The run's maxima, at the step `h`.
+    pub maxima: Vec<Maximum>,
+    /// Each maximum's error estimate, in its own units.
+    pub errors: Vec<f64>,
+    /// Each maximum's unit for relative errors: 1 for forces, the point's
+    /// static extreme (or the largest when it is negligible) for W and M.
+    pub units: Vec<f64>,
+    /// Accepted steps of the run and of its companion.
+    pub steps: (usize, usize),
+    /// When a wheel's linear contact force first went below zero.
+    pub contact_lost: Option<f64>,
+}
+
+impl VehicleCrossing {
+    /// Runs the crossing at `h`, and at `h/2` to estimate every peak's error.
+    pub fn run(&self) -> Result<VehicleRun, Error> {
+        let coarse = self.peaks(self.step)?;
+        let fine = self.peaks(0.5 * self.step)?;
+        let units = self.units();
+        let statics = self.statics_errors(&coarse.maxima);
+        let errors = coarse
+            .maxima
+            .iter()
+            .zip(&fine.maxima)
+            .zip(&statics)
+            .zip(&units)
+            .map(|(((c, f), s), unit)| {
+                let difference = (c.value - f.value).abs();
+                let floor = RESOLUTION * unit.max(c.value.abs());
+                if difference.is_finite() {
+                    (2.0 * difference).max(floor) + c.sampling_error + s
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        Ok(VehicleRun {
+            maxima: coarse.maxima,
+            errors,
+            units,
+            steps: (coarse.steps, fine.steps),
+            contact_lost: coarse.contact_lost,
+        })
+    }
+
+    /// The relative-error unit of each quantity.
+    fn units(&self) -> Vec<f64> {
+        let layout = self.layout();
+        let mut units = vec![1.0; layout.count()];
+        let largest = |pick: &dyn Fn(&(StaticExtreme, StaticExtreme)) -> f64| {
+            self.references
+                .iter()
+                .map(|r| pick(r).abs())
+                .fold(f64::MIN_POSITIVE, f64::max)
+        };
+        let (largest_d, largest_m) = (largest(&|r| r.0.value), largest(&|r| r.1.value));
+        for (i, (d, m)) in self.references.iter().enumerate() {
+            let k = layout.point(i);
+            let unit = |value: f64, largest: f64| {
+                if value.abs() > crate::crossing::NEGLIGIBLE_STATIC * largest {
+                    value.abs()
+                } else {
+                    largest
+                }
+            };
+            units[k] = unit(d.value, largest_d);
+            units[k + 1] = units[k];
+            units[k + 2] = unit(m.value, largest_m);
+            units[k + 3] = units[k + 2];
+        }
+        units
+    }
+
+    /// The static lines' error bound under the largest total force seen.
+    fn statics_errors(&self, maxima: &[Maximum]) -> Vec<f64> {
+        let layout = self.layout();
+        let mut errors = vec![0.0; layout.count()];
+        let peak_ratio = maxima[0].value.abs().max(maxima[1].value.abs()).max(1.0);
+        let forces: Vec<f64> = self
+            .system
+            .wheels
+            .iter()
+            .map(|w| peak_ratio * w.static_load)
+            .collect();
+        for i in 0..self.points.len() {
+            let (d, m) = self.statics.response_error(i, &forces);
+            let k = layout.point(i);
+            errors[k..k + 4].copy_from_slice(&[
+                self.deflection_unit * d,
+                self.deflection_unit * d,
+                m,
+                m,
+            ]);
+        }
+        errors
+    }
+}

@@ -1,0 +1,269 @@
+//! The summary of a multi-axle crossing: the vehicle, the total and per-axle
+//! contact forces, and each point's extremes and amplification factors, every
+//! peak with its error estimate. Positions `x` are the front axle's over `a`
+//! (negative on the approach, above 1 on the way out); axle forces are over
+//! the axle's static load, while that axle is on the deck, as VBI-2D reports
+//! them.
+
+use super::peaks::Maximum;
+use super::run::{VehicleCrossing, VehicleRun};
+use crate::Error;
+use crate::crossing::NEGLIGIBLE_STATIC;
+use serde::Serialize;
+
+/// One extreme with where it happens and its error estimate.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Extreme {
+    /// The value.
+    pub value: f64,
+    /// The front axle's position over `a`.
+    pub x: f64,
+    /// The error estimate, in the value's units.
+    pub error: f64,
+}
+
+/// The vehicle as run.
+#[derive(Debug, Clone, Serialize)]
+pub struct VehicleInfo {
+    /// `vehicle.preset`, if any.
+    pub preset: Option<String>,
+    /// N.
+    pub weight: f64,
+    /// The degrees of freedom.
+    pub dofs: Vec<String>,
+    /// Undamped, on a rigid road.
+    pub frequencies_hz: Vec<f64>,
+}
+
+/// One axle's forces.
+#[derive(Debug, Clone, Serialize)]
+pub struct AxleSummary {
+    /// Metres behind the front axle.
+    pub position: f64,
+    /// N.
+    pub static_load: f64,
+    /// Largest force over the static load, on the deck.
+    pub force_max: f64,
+    /// Smallest.
+    pub force_min: f64,
+    /// Where (the front axle's position over `a`).
+    pub x_at_force_max: f64,
+    /// Where.
+    pub x_at_force_min: f64,
+    /// Error estimates.
+    pub force_max_error: f64,
+    /// Error estimates.
+    pub force_min_error: f64,
+}
+
+/// One output point.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointSummary {
+    /// `y/b`.
+    pub y: f64,
+    /// `W / S_D`, null when the static extreme is negligible.
+    pub afd_max: Option<f64>,
+    /// `M / S_M`, likewise.
+    pub afm_max: Option<f64>,
+    /// Error estimates of the factors.
+    pub afd_max_error: Option<f64>,
+    /// Error estimates of the factors.
+    pub afm_max_error: Option<f64>,
+    /// The dynamic extremes, in the config's units.
+    pub deflection_max: Extreme,
+    /// .
+    pub deflection_min: Extreme,
+    /// .
+    pub moment_max: Extreme,
+    /// .
+    pub moment_min: Extreme,
+    /// The quasi-static crossing's signed extremes.
+    pub static_deflection: Extreme,
+    /// .
+    pub static_moment: Extreme,
+}
+
+/// The whole summary, as `--json` prints it.
+#[derive(Debug, Clone, Serialize)]
+pub struct VehicleSummary {
+    /// `title`.
+    pub title: Option<String>,
+    /// `"plate"` or `"beam"`.
+    pub model: &'static str,
+    /// Retained modes.
+    pub modes: usize,
+    /// The run's step, s.
+    pub step: f64,
+    /// Accepted steps of the run and of its companion at half the step.
+    pub steps: (usize, usize),
+    /// The vehicle.
+    pub vehicle: VehicleInfo,
+    /// The total of all wheel forces over the weight, over the whole run.
+    pub interaction_force: [Extreme; 2],
+    /// Front first.
+    pub axles: Vec<AxleSummary>,
+    /// The output points.
+    pub points: Vec<PointSummary>,
+    /// Whether a wheel's linear contact force went below 0.
+    pub contact_lost: bool,
+    /// Where first.
+    pub x_at_contact_lost: Option<f64>,
+    /// The largest relative error estimate over the peaks.
+    pub error_estimate: f64,
+    /// `solver.max_error`.
+    pub error_bound: f64,
+}
+
+impl VehicleSummary {
+    /// The summary of `run`, a crossing of `crossing`.
+    pub fn new(
+        crossing: &VehicleCrossing,
+        run: &VehicleRun,
+        vehicle: VehicleInfo,
+        title: Option<String>,
+        model: &'static str,
+        max_error: f64,
+    ) -> Self {
+        let layout = crossing.layout();
+        let system = &crossing.system;
+        let x_of = |t: f64| (system.start + system.speed * t) / system.span;
+        let extreme = |k: usize, negate: bool| {
+            let m: &Maximum = &run.maxima[k];
+            Extreme {
+                value: if negate { -m.value } else { m.value },
+                x: x_of(m.t),
+                error: run.errors[k],
+            }
+        };
+        let axles = (0..layout.axles)
+            .map(|j| {
+                let k = layout.axle(j);
+                let (max, min) = (extreme(k, false), extreme(k + 1, true));
+                AxleSummary {
+                    position: crossing.axle_positions[j],
+                    static_load: crossing.axle_loads[j],
+                    force_max: max.value,
+                    force_min: min.value,
+                    x_at_force_max: max.x,
+                    x_at_force_min: min.x,
+                    force_max_error: max.error,
+                    force_min_error: min.error,
+                }
+            })
+            .collect();
+        let points = (0..layout.points)
+            .map(|i| point_summary(crossing, i, &extreme))
+            .collect();
+        let error_estimate = run
+            .errors
+            .iter()
+            .zip(&run.maxima)
+            .zip(&run.units)
+            .filter(|((_, m), _)| m.value.is_finite())
+            .map(|((e, m), u)| e / m.value.abs().max(*u))
+            .fold(0.0, f64::max);
+        Self {
+            title,
+            model,
+            modes: system.modes(),
+            step: crossing.step,
+            steps: run.steps,
+            vehicle,
+            interaction_force: [extreme(0, false), extreme(1, true)],
+            axles,
+            points,
+            contact_lost: run.contact_lost.is_some(),
+            x_at_contact_lost: run.contact_lost.map(x_of),
+            error_estimate,
+            error_bound: max_error,
+        }
+    }
+
+    /// Exit 3 when the estimate exceeds `solver.max_error`.
+    pub fn check(&self, crossing: &VehicleCrossing) -> Result<(), Error> {
+        if self.error_estimate <= self.error_bound {
+            return Ok(());
+        }
+        Err(Error::Inaccurate {
+            what: "a peak of the multi-axle crossing".into(),
+            estimate: self.error_estimate,
+            bound: self.error_bound,
+            advice: format!(
+                "lower solver.step (the run's step is {:.3e} s), e.g. to half its value",
+                crossing.step
+            ),
+        })
+    }
+
+    /// Warnings for the points whose factors are null.
+    pub fn null_amplifications(&self) -> Vec<String> {
+        self.points
+            .iter()
+            .filter(|p| p.afd_max.is_none() || p.afm_max.is_none())
+            .map(|p| {
+                format!(
+                    "at y/b = {}: a static extreme is zero or below {NEGLIGIBLE_STATIC} of the \
+                     largest among the points, so its amplification factor is null",
+                    p.y
+                )
+            })
+            .collect()
+    }
+}
+
+fn point_summary(
+    crossing: &VehicleCrossing,
+    i: usize,
+    extreme: &dyn Fn(usize, bool) -> Extreme,
+) -> PointSummary {
+    let k = crossing.layout().point(i);
+    let (d, m) = crossing.references[i];
+    let largest = |pick: &dyn Fn(usize) -> f64| {
+        (0..crossing.points.len())
+            .map(pick)
+            .map(f64::abs)
+            .fold(0.0, f64::max)
+    };
+    let largest_d = largest(&|p| crossing.references[p].0.value);
+    let largest_m = largest(&|p| crossing.references[p].1.value);
+    let factor = |reference: f64, largest: f64, max: Extreme, min: Extreme| {
+        let meaningful = reference != 0.0 && reference.abs() > NEGLIGIBLE_STATIC * largest;
+        if !meaningful {
+            return (None, None);
+        }
+        let chosen = if reference > 0.0 { max } else { min };
+        (
+            Some(chosen.value / reference),
+            Some(chosen.error / reference.abs()),
+        )
+    };
+    let (wmax, wmin, mmax, mmin) = (
+        extreme(k, false),
+        extreme(k + 1, true),
+        extreme(k + 2, false),
+        extreme(k + 3, true),
+    );
+    let (afd, afd_error) = factor(d.value, largest_d, wmax, wmin);
+    let (afm, afm_error) = factor(m.value, largest_m, mmax, mmin);
+    PointSummary {
+        y: crossing.points[i],
+        afd_max: afd,
+        afm_max: afm,
+        afd_max_error: afd_error,
+        afm_max_error: afm_error,
+        deflection_max: wmax,
+        deflection_min: wmin,
+        moment_max: mmax,
+        moment_min: mmin,
+        static_deflection: Extreme {
+            value: d.value,
+            x: d.x,
+            error: d.error,
+        },
+        static_moment: Extreme {
+            value: m.value,
+            x: m.x,
+            error: m.error,
+        },
+    }
+}
