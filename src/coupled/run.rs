@@ -98,6 +98,23 @@ impl Layout {
     pub fn point(&self, i: usize) -> usize {
         2 + 2 * self.axles + 4 * i
     }
+
+    /// A name for quantity `k`, for messages; `ys` are the points' `y/b`.
+    pub fn describe(&self, k: usize, ys: &[f64]) -> String {
+        let extreme = |odd: bool| if odd { "smallest" } else { "largest" };
+        match k {
+            0 | 1 => format!("the {} total contact force", extreme(k == 1)),
+            k if k < 2 + 2 * self.axles => {
+                let j = (k - 2) / 2;
+                format!("the {} force of axle {j}", extreme(k % 2 == 1))
+            }
+            k => {
+                let (i, which) = ((k - self.point(0)) / 4, (k - self.point(0)) % 4);
+                let what = if which < 2 { "deflection" } else { "moment" };
+                format!("the {} {what} at y/b = {}", extreme(which % 2 == 1), ys[i])
+            }
+        }
+    }
 }
 
 impl VehicleCrossing {

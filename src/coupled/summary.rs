@@ -112,6 +112,9 @@ pub struct VehicleSummary {
     pub error_estimate: f64,
     /// `solver.max_error`.
     pub error_bound: f64,
+    /// The peak whose relative estimate is largest.
+    #[serde(skip)]
+    pub worst: String,
 }
 
 impl VehicleSummary {
@@ -154,14 +157,18 @@ impl VehicleSummary {
         let points = (0..layout.points)
             .map(|i| point_summary(crossing, i, &extreme))
             .collect();
-        let error_estimate = run
+        let (worst, error_estimate) = run
             .errors
             .iter()
             .zip(&run.maxima)
             .zip(&run.units)
-            .filter(|((_, m), _)| m.value.is_finite())
-            .map(|((e, m), u)| e / m.value.abs().max(*u))
-            .fold(0.0, f64::max);
+            .enumerate()
+            .filter(|(_, ((_, m), _))| m.value.is_finite())
+            .map(|(k, ((e, m), u))| (k, e / m.value.abs().max(*u)))
+            .fold(
+                (0, 0.0),
+                |best, next| if next.1 > best.1 { next } else { best },
+            );
         Self {
             title,
             model,
@@ -176,6 +183,7 @@ impl VehicleSummary {
             x_at_contact_lost: run.contact_lost.map(x_of),
             error_estimate,
             error_bound: max_error,
+            worst: layout.describe(worst, &crossing.points),
         }
     }
 
@@ -185,7 +193,7 @@ impl VehicleSummary {
             return Ok(());
         }
         Err(Error::Inaccurate {
-            what: "a peak of the multi-axle crossing".into(),
+            what: self.worst.clone(),
             estimate: self.error_estimate,
             bound: self.error_bound,
             advice: format!(
