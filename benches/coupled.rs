@@ -7,7 +7,7 @@
 //! growing with modes × wheels.
 
 use bridgedyn::config;
-use bridgedyn::coupled::{MultiAxleSystem, integrate_crossing};
+use bridgedyn::coupled::{MultiAxleSystem, VehicleCrossing, integrate_crossing};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rkn::{Ignore, StepControl, tableau::RKN4};
 use std::hint::black_box;
@@ -20,6 +20,27 @@ fn system(harmonics: &str) -> MultiAxleSystem {
     let vehicle = scenario.vehicle.as_ref().unwrap();
     let zeta = |p: &[f64]| vec![0.0; p.len()];
     MultiAxleSystem::new(&scenario, vehicle, 20.0, &zeta).unwrap()
+}
+
+/// The whole multi-axle run (the run and its companion at half the step,
+/// the peaks) and its set-up (modes, lane lines, quasi-static extremes).
+fn bench_run(c: &mut Criterion) {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
+    for harmonics in ["[1]", "[1, 2, 3]"] {
+        let scenario = config::load(&path, &[format!("solver.m={harmonics}")]).unwrap();
+        let vehicle = scenario.vehicle.as_ref().unwrap();
+        let modes = if harmonics == "[1]" { 5 } else { 15 };
+        c.bench_function(
+            &format!("coupled/setup_tractor_semitrailer_{modes}_modes"),
+            |b| b.iter(|| VehicleCrossing::new(black_box(&scenario), vehicle, 0.1).unwrap()),
+        );
+        let crossing = VehicleCrossing::new(&scenario, vehicle, 0.1).unwrap();
+        c.bench_function(
+            &format!("coupled/run_tractor_semitrailer_{modes}_modes"),
+            |b| b.iter(|| black_box(&crossing).run().unwrap()),
+        );
+    }
 }
 
 fn bench_coupled(c: &mut Criterion) {
@@ -49,5 +70,5 @@ fn bench_coupled(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_coupled);
+criterion_group!(benches, bench_coupled, bench_run);
 criterion_main!(benches);

@@ -11,11 +11,11 @@
 //!
 //! **The error estimate.** The crossing is integrated by RKN4 at the step
 //! `h`, which the run reports, and again at `h/2`, a companion more accurate
-//! than the run. Each peak's estimate is `2 |P_h − P_{h/2}|`: the difference
-//! is the run's error less the companion's, and the companion's is a
-//! sixteenth of the run's in RKN4's asymptotic range and still smaller
-//! outside it, so twice the difference covers the run's error as long as
-//! the companion's is below half of it. (A companion coarser than the run,
+//! than the run. Each peak's estimate is `3 |P_h − P_{h/2}|` ([`SAFETY`]):
+//! the difference is the run's error less the companion's, and the
+//! companion's is a sixteenth of the run's in RKN4's asymptotic range and
+//! still smaller outside it, so the multiple covers the run's error as long
+//! as the companion's is well below it. (A companion coarser than the run,
 //! tried first for the paper's crossing, fell short: section 8 of
 //! `docs/model.md`.) To it are added the sampling's refinement, the static
 //! lines' error bounds; an estimate is never below [`RESOLUTION`] of its
@@ -34,9 +34,14 @@ use std::f64::consts::PI;
 /// run and its companion agree closer than this, their errors need not
 /// shrink in step with `h⁴` (two rival peaks, errors of both signs), so a
 /// smaller difference is not evidence of a smaller error.
-const RESOLUTION: f64 = 1e-6;
-/// Samples per step of the dense output.
-const SAMPLES_PER_STEP: usize = 8;
+const RESOLUTION: f64 = 1e-5;
+/// The estimate's multiple of the difference between the run and its
+/// companion: 2 covers the run's error while the companion's is below half
+/// of it; 3 leaves room for the companion's sampling and rival peaks (1000
+/// random crossings at 2 fell short of the run's own error by up to 1.49).
+const SAFETY: f64 = 3.0;
+/// The longest spacing of the samples, as a fraction of the shortest period.
+const SAMPLE_SPACING: f64 = 0.05;
 /// Front-axle positions sampled for a static extreme.
 const STATIC_SAMPLES: usize = 4000;
 
@@ -62,6 +67,8 @@ pub struct VehicleCrossing {
     pub axle_positions: Vec<f64>,
     /// The RKN4 step.
     pub step: f64,
+    /// The shortest period of the bridge's modes and the vehicle's.
+    pub shortest_period: f64,
 }
 
 /// The peaks of one crossing at one step.
@@ -173,6 +180,7 @@ impl VehicleCrossing {
                 .map(|a| a.position)
                 .collect(),
             step,
+            shortest_period: shortest,
         };
         crossing.references = crossing.static_references();
         Ok(crossing)
@@ -216,7 +224,7 @@ impl VehicleCrossing {
             kinks: self.kink_times(),
         };
         let mut observer = |s: &Step<'_>| {
-            sampler.observe_step(self, s, &marks, &mut maxima, &mut contact_lost);
+            sampler.observe_step(self, step, s, &marks, &mut maxima, &mut contact_lost);
             Flow::Continue
         };
         let end = integrate_crossing(
@@ -331,12 +339,17 @@ impl Sampler {
     fn observe_step(
         &mut self,
         crossing: &VehicleCrossing,
+        h_nominal: f64,
         step: &Step<'_>,
         marks: &Marks,
         maxima: &mut Maxima,
         contact_lost: &mut Option<f64>,
     ) {
         let h = step.t1 - step.t0;
+        // The companion samples twice as densely as the run, so that the
+        // difference between the two also measures the sampling's error.
+        let spacing = SAMPLE_SPACING * crossing.shortest_period * (h_nominal / crossing.step);
+        let samples = (h / spacing).ceil().max(1.0) as usize;
         let on = crossing.system.on_deck(0.5 * (step.t0 + step.t1));
         // A span's first step is sampled from its start; later steps from
         // their first interior point (the last step sampled the rest).
@@ -347,8 +360,8 @@ impl Sampler {
             .iter()
             .copied()
             .filter(|&t| t > step.t0 && t < step.t1);
-        let mut times: Vec<(f64, bool)> = (first..=SAMPLES_PER_STEP)
-            .map(|k| (step.t0 + h * k as f64 / SAMPLES_PER_STEP as f64, false))
+        let mut times: Vec<(f64, bool)> = (first..=samples)
+            .map(|k| (step.t0 + h * k as f64 / samples as f64, false))
             .chain(inside.map(|t| (t, true)))
             .collect();
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -456,7 +469,7 @@ impl VehicleCrossing {
                 let difference = (c.value - f.value).abs();
                 let floor = RESOLUTION * unit.max(c.value.abs());
                 if difference.is_finite() {
-                    (2.0 * difference).max(floor) + c.sampling_error + s
+                    (SAFETY * difference).max(floor) + c.sampling_error + s
                 } else {
                     f64::INFINITY
                 }
