@@ -99,16 +99,12 @@ impl ModalBasis {
                 terms.sort_by(|x, y| x.omega.total_cmp(&y.omega));
             }
             BridgeModel::Beam => {
-                let count =
-                    scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
-                let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
-                for m in 1..=count as u32 {
-                    let k = f64::from(m) * PI / a;
+                for (m, k, omega) in beam_modes(scenario) {
                     let midspan = (k * a / 2.0).sin();
                     terms.push(ModalTerm {
                         m,
                         n: 1,
-                        omega: k * k * speed_of_bending,
+                        omega,
                         load_over_norm: sinc(k) / 0.5,
                         lane_shape: 1.0,
                         deflection_shape: vec![midspan; points.len()],
@@ -142,6 +138,20 @@ pub struct LaneModes {
     pub shape: Vec<Vec<f64>>,
     /// `[lane][mode]`: `f_j`.
     pub load: Vec<Vec<f64>>,
+}
+
+/// The beam's modes `(m, k_m, p_m)`: harmonics `1..=N`, with `N` the count
+/// the plate would retain (`solver.m` times `solver.n`), `k = mπ/a` and
+/// `p = k² sqrt(D_x/ρ)` (an Euler-Bernoulli beam with `EI = D_x b`).
+fn beam_modes(scenario: &Scenario) -> impl Iterator<Item = (u32, f64, f64)> {
+    let plate = &scenario.plate;
+    let count = scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
+    let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
+    let a = plate.span();
+    (1..=count as u32).map(move |m| {
+        let k = f64::from(m) * PI / a;
+        (m, k, k * k * speed_of_bending)
+    })
 }
 
 /// One mode on the lanes, before [`LaneModes`] transposes them.
@@ -193,13 +203,9 @@ impl LaneModes {
                 rows.sort_by(|x, y| x.omega.total_cmp(&y.omega));
             }
             BridgeModel::Beam => {
-                let count =
-                    scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
-                let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
-                for m in 1..=count as u32 {
-                    let k = f64::from(m) * PI / a;
+                for (_, k, omega) in beam_modes(scenario) {
                     rows.push(LaneMode {
-                        omega: k * k * speed_of_bending,
+                        omega,
                         wavenumber: k,
                         norm: 0.5,
                         shape: vec![1.0; lanes.len()],

@@ -11,13 +11,7 @@ use std::path::PathBuf;
 
 const FIG11: &str = "configs/paper/fig11.toml";
 const VBI2D_SMOOTH: &str = "configs/verification/vbi2d-smooth.toml";
-const PRESETS: [&str; 5] = [
-    "sprung-mass",
-    "quarter-car",
-    "two-axle-truck",
-    "tractor-semitrailer",
-    "full-car",
-];
+const PRESETS: [&str; 5] = vehicle::presets::NAMES;
 
 fn write(name: &str, text: &str) -> PathBuf {
     let path = scratch_dir("cli_vehicle").join(name);

@@ -14,13 +14,7 @@ use common::json_doc;
 use common::random::Random;
 use std::path::Path;
 
-const PRESETS: [&str; 5] = [
-    "sprung-mass",
-    "quarter-car",
-    "two-axle-truck",
-    "tractor-semitrailer",
-    "full-car",
-];
+const PRESETS: [&str; 5] = vehicle::presets::NAMES;
 
 fn load(preset: &str, overrides: &[String]) -> Scenario {
     let path = format!("configs/vehicles/{preset}.toml");

@@ -206,27 +206,35 @@ fn write_report(
             cell(p.x_at_afm_max, 8)
         )?;
     }
+    let rows = s.points.iter().map(|p| {
+        let values = [p.deflection_min, p.deflection_max, p.static_deflection];
+        (p.y, values, [p.moment_min, p.moment_max, p.static_moment])
+    });
+    write_extremes(out, rows)?;
+    writeln!(
+        out,
+        "# W: deflection, Mx: moment per unit width, in the config's units; static: the extreme under the weight Mg"
+    )?;
+    Ok(())
+}
+
+/// The table of each point's deflection and moment extremes beside the
+/// static ones: rows `(y/b, [W min, W max, W static], [Mx min, Mx max,
+/// Mx static])`.
+pub(crate) fn write_extremes(
+    out: &mut impl Write,
+    rows: impl Iterator<Item = (f64, [f64; 3], [f64; 3])>,
+) -> std::io::Result<()> {
     writeln!(
         out,
         "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
         "y/b", "W min", "W max", "W static", "Mx min", "Mx max", "Mx static"
     )?;
-    for p in &s.points {
+    for (y, [w0, w1, w2], [m0, m1, m2]) in rows {
         writeln!(
             out,
-            "{:>7.3} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}",
-            p.y,
-            p.deflection_min,
-            p.deflection_max,
-            p.static_deflection,
-            p.moment_min,
-            p.moment_max,
-            p.static_moment
+            "{y:>7.3} {w0:>11.4e} {w1:>11.4e} {w2:>11.4e} {m0:>11.4e} {m1:>11.4e} {m2:>11.4e}"
         )?;
     }
-    writeln!(
-        out,
-        "# W: deflection, Mx: moment per unit width, in the config's units; static: the extreme under the weight Mg"
-    )?;
     Ok(())
 }

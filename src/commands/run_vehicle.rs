@@ -159,24 +159,23 @@ fn write_table(s: &VehicleSummary, origin: &str, out: &mut impl Write) -> std::i
             xm
         )?;
     }
-    writeln!(
-        out,
-        "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
-        "y/b", "W min", "W max", "W static", "Mx min", "Mx max", "Mx static"
-    )?;
-    for p in &s.points {
-        writeln!(
-            out,
-            "{:>7.3} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}",
-            p.y,
+    let rows = s.points.iter().map(|p| {
+        let w = [
             p.deflection_min.value,
             p.deflection_max.value,
             p.static_deflection.value,
-            p.moment_min.value,
-            p.moment_max.value,
-            p.static_moment.value
-        )?;
-    }
+        ];
+        (
+            p.y,
+            w,
+            [
+                p.moment_min.value,
+                p.moment_max.value,
+                p.static_moment.value,
+            ],
+        )
+    });
+    super::run::write_extremes(out, rows)?;
     writeln!(
         out,
         "# W: deflection (m), Mx: moment per unit width (N m/m); static: the quasi-static crossing's extreme"
