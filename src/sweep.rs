@@ -255,6 +255,9 @@ pub struct CaseOutcome {
     pub points: Vec<f64>,
     /// Its peaks, or why it failed.
     pub result: Result<Summary, CaseFailure>,
+    /// The largest axle force over its axle's static load (for the paper's
+    /// sprung mass, its one axle: `R/(Mg)` on the deck).
+    pub axle_force_max: Option<f64>,
 }
 
 /// What determines the shared set-up of a case.
@@ -365,19 +368,41 @@ fn run_case(
                 values,
                 points: Vec::new(),
                 result: Err(failure),
+                axle_force_max: None,
             };
         }
     };
-    let setup = setups.get(&scenario);
-    let result = match setup.as_ref() {
-        Ok(crossing) => summary(crossing, &scenario).map_err(CaseFailure::from),
-        Err(failure) => Err(failure.clone()),
+    let (result, axle_force_max) = match multi_axle(&scenario) {
+        Some(config) => match crate::commands::run_vehicle::compute(&scenario, config) {
+            Ok(s) => {
+                let (dx, span) = (scenario.plate.dx(), scenario.plate.span());
+                (Ok(s.as_sweep_summary(dx, span)), Some(s.axle_force_max()))
+            }
+            Err(e) => (Err(CaseFailure::from(e)), None),
+        },
+        None => {
+            let result = match setups.get(&scenario).as_ref() {
+                Ok(crossing) => summary(crossing, &scenario).map_err(CaseFailure::from),
+                Err(failure) => Err(failure.clone()),
+            };
+            let axle = result.as_ref().ok().map(|s| s.interaction_force.max);
+            (result, axle)
+        }
     };
     CaseOutcome {
         index,
         values,
         points: scenario.output.points.clone(),
         result,
+        axle_force_max,
+    }
+}
+
+/// The `[vehicle]` of a scenario that runs the multi-axle crossing.
+fn multi_axle(scenario: &Scenario) -> Option<&crate::config::VehicleConfig> {
+    match (&scenario.vehicle, scenario.load.vehicle) {
+        (Some(config), None) if config.speed.is_some() => Some(config),
+        _ => None,
     }
 }
 

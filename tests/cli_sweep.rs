@@ -40,7 +40,7 @@ fn rows_equal_single_runs() {
     assert_eq!(
         lines.next(),
         Some(
-            "load.speed_parameter,load.lane,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,contact_lost,x_at_contact_lost,deflection_max,deflection_min,moment_max,moment_min,static_deflection,static_moment,error_estimate,status,error"
+            "load.speed_parameter,load.lane,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,axle_force_max,contact_lost,x_at_contact_lost,deflection_max,deflection_min,moment_max,moment_min,static_deflection,static_moment,error_estimate,status,error"
         )
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
@@ -64,7 +64,9 @@ fn rows_equal_single_runs() {
                 number(row[7]),
                 summary["interaction_force"]["max"].as_f64().unwrap()
             );
-            assert_eq!(row[9], summary["contact_lost"].to_string());
+            // The one axle of the paper's sprung mass: R/(Mg) on the deck.
+            assert_eq!(number(row[9]), number(row[7]));
+            assert_eq!(row[10], summary["contact_lost"].to_string());
         }
     }
 }
@@ -315,7 +317,7 @@ fn list_values_are_not_split() {
     let ys: Vec<&str> = csv
         .lines()
         .skip(1)
-        .map(|l| l.rsplit(',').nth(17).unwrap())
+        .map(|l| l.rsplit(',').nth(18).unwrap())
         .collect();
     assert_eq!(ys, ["0", "0.45", "0.2"]);
 }

@@ -303,3 +303,79 @@ fn a_sweep_reaches_vehicle_keys() {
     let column: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
     assert_eq!(column, afd, "{row}");
 }
+
+/// A sweep of multi-axle crossings: each row is the single run's numbers,
+/// `axle_force_max` the largest of its axles', and the file is the same for
+/// any `--jobs`.
+#[test]
+fn a_multi_axle_sweep_is_its_single_runs() {
+    let dir = scratch_dir("cli_vehicle");
+    let config = "configs/vehicles/two-axle-truck.toml";
+    let mut texts = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = dir.join(format!("truck-{jobs}.csv"));
+        let args = [
+            "sweep",
+            config,
+            "--grid",
+            "vehicle.speed=15,25",
+            "--grid",
+            "vehicle.lane=0,0.2",
+        ];
+        let status = bridgedyn()
+            .args(args)
+            .args(["--jobs", jobs, "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        texts.push(std::fs::read_to_string(&out).unwrap());
+    }
+    assert_eq!(texts[0], texts[1], "--jobs 1 and 2 differ");
+    let mut lines = texts[0].lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2 * 2 * 3);
+    for row in &rows {
+        let (speed, lane, y) = (row[0], row[1], row[column("y")]);
+        let single = json_doc(
+            "run",
+            &[
+                config,
+                "--set",
+                &format!("vehicle.speed={speed}"),
+                "--set",
+                &format!("vehicle.lane={lane}"),
+            ],
+        );
+        let point = single["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["y"].as_f64() == y.parse().ok())
+            .unwrap();
+        let parse = |name: &str| row[column(name)].parse::<f64>().unwrap();
+        assert_eq!(parse("afd_max"), number(&point["afd_max"]), "{row:?}");
+        assert_eq!(
+            parse("deflection_max"),
+            number(&point["deflection_max"]["value"]),
+            "{row:?}"
+        );
+        assert_eq!(
+            parse("r_max"),
+            number(&single["interaction_force"][0]["value"]),
+            "{row:?}"
+        );
+        let axles = single["axles"].as_array().unwrap();
+        let largest = axles
+            .iter()
+            .map(|a| number(&a["force_max"]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(parse("axle_force_max"), largest, "{row:?}");
+        assert_eq!(row[column("status")], "ok");
+    }
+}

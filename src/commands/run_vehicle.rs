@@ -40,6 +40,11 @@ pub fn compute(scenario: &Scenario, config: &VehicleConfig) -> Result<VehicleSum
         scenario.solver.max_error,
     );
     summary.check(&crossing)?;
+    Ok(summary)
+}
+
+/// The warnings a run prints on stderr: null factors and lost contact.
+fn warn(summary: &VehicleSummary) {
     for note in summary.null_amplifications() {
         eprintln!("warning: {note}");
     }
@@ -49,7 +54,6 @@ pub fn compute(scenario: &Scenario, config: &VehicleConfig) -> Result<VehicleSum
              {x:.4}: the wheel would leave the deck, which the linear contact model ignores"
         );
     }
-    Ok(summary)
 }
 
 /// Runs a multi-axle crossing for `bridgedyn run`.
@@ -73,6 +77,7 @@ pub fn run(
         .map(|path| outputs.add("--summary", path))
         .transpose()?;
     let summary = compute(scenario, config)?;
+    warn(&summary);
     let text = serde_json::to_string_pretty(&summary).expect("the summary serialises");
     if let Some(file) = &mut summary_file {
         file.write_with(|w| writeln!(w, "{text}"))?;

@@ -387,14 +387,14 @@ fn paper_sprung_mass(config: &VehicleConfig) -> Option<(f64, f64)> {
     }
 }
 
-/// Why `sweep` and `check` cannot integrate this `[vehicle]` yet.
+/// Why `check` cannot integrate this `[vehicle]` yet.
 pub(super) fn not_yet_runnable(config: &VehicleConfig) -> ConfigError {
     let reason = if config.speed.is_none() {
         "it has no speed: give vehicle.speed (m/s) or vehicle.speed_parameter".to_string()
     } else {
         format!(
-            "this vehicle has {} bodies and {} axles: `bridgedyn run` integrates its multi-axle \
-             crossing, but `sweep` and `check` integrate only the paper's one spring and mass \
+            "this vehicle has {} bodies and {} axles: `run` and `sweep` integrate its \
+             multi-axle crossing, but `check` integrates only the paper's one spring and mass \
              (one body on one axle with one wheel, no unsprung mass, no damping, \
              vehicle.start = 0) so far",
             config.description.bodies.len(),

@@ -9,6 +9,7 @@ use super::peaks::Maximum;
 use super::run::{VehicleCrossing, VehicleRun};
 use crate::Error;
 use crate::crossing::NEGLIGIBLE_STATIC;
+use crate::summary::{ForceSummary, PointSummary as SweepPoint, Summary};
 use serde::Serialize;
 
 /// One extreme with where it happens and its error estimate.
@@ -201,6 +202,78 @@ impl VehicleSummary {
                 crossing.step
             ),
         })
+    }
+
+    /// The largest axle force over its static load.
+    pub fn axle_force_max(&self) -> f64 {
+        self.axles
+            .iter()
+            .map(|a| a.force_max)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The paper's summary form, for the sweep's CSV, JSON and MCAP: the
+    /// total force over the weight as `R/(Mg)`, and each point's static
+    /// extremes also as coefficients under the weight, `δ_D = S_D D_x /
+    /// (W a²)` and `δ_M = S_M / W`.
+    pub fn as_sweep_summary(&self, dx: f64, span: f64) -> Summary {
+        let [max, min] = self.interaction_force;
+        let weight = self.vehicle.weight;
+        let chosen = |factor: Option<f64>, reference: f64, top: Extreme, bottom: Extreme| {
+            factor.map(|_| if reference < 0.0 { bottom.x } else { top.x })
+        };
+        let points = self
+            .points
+            .iter()
+            .map(|p| SweepPoint {
+                y: p.y,
+                afd_max: p.afd_max,
+                afm_max: p.afm_max,
+                x_at_afd_max: chosen(
+                    p.afd_max,
+                    p.static_deflection.value,
+                    p.deflection_max,
+                    p.deflection_min,
+                ),
+                x_at_afm_max: chosen(p.afm_max, p.static_moment.value, p.moment_max, p.moment_min),
+                static_delta_d: p.static_deflection.value * dx / (weight * span * span),
+                static_delta_m: p.static_moment.value / weight,
+                static_deflection: p.static_deflection.value,
+                static_moment: p.static_moment.value,
+                deflection_max: p.deflection_max.value,
+                deflection_min: p.deflection_min.value,
+                moment_max: p.moment_max.value,
+                moment_min: p.moment_min.value,
+                x_at_deflection_max: p.deflection_max.x,
+                x_at_deflection_min: p.deflection_min.x,
+                x_at_moment_max: p.moment_max.x,
+                x_at_moment_min: p.moment_min.x,
+                afd_max_error: p.afd_max_error,
+                afm_max_error: p.afm_max_error,
+                deflection_max_error: p.deflection_max.error,
+                deflection_min_error: p.deflection_min.error,
+                moment_max_error: p.moment_max.error,
+                moment_min_error: p.moment_min.error,
+            })
+            .collect();
+        Summary {
+            interaction_force: ForceSummary {
+                max: max.value,
+                min: min.value,
+                x_at_max: max.x,
+                x_at_min: min.x,
+                max_error: max.error,
+                min_error: min.error,
+            },
+            points,
+            contact_lost: self.contact_lost,
+            x_at_contact_lost: self.x_at_contact_lost,
+            error_estimate: self.error_estimate,
+            error_bound: self.error_bound,
+            model: self.model.to_string(),
+            modes: self.modes,
+            steps: self.steps.0,
+        }
     }
 
     /// Warnings for the points whose factors are null.

@@ -11,10 +11,11 @@ use crate::sweep::CaseOutcome;
 use std::io::Write;
 
 /// The columns of a sweep CSV after the swept keys: per output point its AFs
-/// (empty where null) and where they peak, the case's `R/(Mg)` extremes and
-/// contact loss, the point's dynamic and static extremes in the config's
+/// (empty where null) and where they peak, the case's `R/(Mg)` extremes (for
+/// a multi-axle vehicle: the total contact force over its weight), its
+/// largest axle force over that axle's static load, and contact loss, the point's dynamic and static extremes in the config's
 /// units, the case's largest relative error estimate, and its status.
-pub const RESULT_COLUMNS: [&str; 18] = [
+pub const RESULT_COLUMNS: [&str; 19] = [
     "y",
     "afd_max",
     "afm_max",
@@ -22,6 +23,7 @@ pub const RESULT_COLUMNS: [&str; 18] = [
     "x_at_afm_max",
     "r_max",
     "r_min",
+    "axle_force_max",
     "contact_lost",
     "x_at_contact_lost",
     "deflection_max",
@@ -63,7 +65,8 @@ pub fn write_case(w: &mut impl Write, case: &CaseOutcome) -> std::io::Result<()>
     match &case.result {
         Ok(summary) => {
             for point in &summary.points {
-                writeln!(w, "{prefix},{}", row(summary, point).join(","))?;
+                let axle = case.axle_force_max.unwrap_or(summary.interaction_force.max);
+                writeln!(w, "{prefix},{}", row(summary, point, axle).join(","))?;
             }
         }
         Err(failure) => {
@@ -86,7 +89,7 @@ pub fn write_case(w: &mut impl Write, case: &CaseOutcome) -> std::io::Result<()>
 }
 
 /// The result fields of one point of a summary, in [`RESULT_COLUMNS`] order.
-fn row(s: &Summary, p: &PointSummary) -> [String; 18] {
+fn row(s: &Summary, p: &PointSummary, axle_force_max: f64) -> [String; 19] {
     [
         display_number(p.y),
         optional(p.afd_max),
@@ -95,6 +98,7 @@ fn row(s: &Summary, p: &PointSummary) -> [String; 18] {
         optional(p.x_at_afm_max),
         display_number(s.interaction_force.max),
         display_number(s.interaction_force.min),
+        display_number(axle_force_max),
         s.contact_lost.to_string(),
         optional(s.x_at_contact_lost),
         display_number(p.deflection_max),
