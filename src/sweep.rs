@@ -399,7 +399,7 @@ fn run_case(
 }
 
 /// The `[vehicle]` of a scenario that runs the multi-axle crossing.
-fn multi_axle(scenario: &Scenario) -> Option<&crate::config::VehicleConfig> {
+pub fn multi_axle(scenario: &Scenario) -> Option<&crate::config::VehicleConfig> {
     match (&scenario.vehicle, scenario.load.vehicle) {
         (Some(config), None) if config.speed.is_some() => Some(config),
         _ => None,

@@ -303,3 +303,35 @@ fn bless_keeps_end_of_line_comments_and_every_other_byte() {
         }
     }
 }
+
+/// `check` runs multi-axle cases too. VBI-2D's smooth case, started 1 m
+/// early so that it takes the multi-axle crossing, holds the independent
+/// converged DAF 1.10924 to 1e-5, and the static deflection
+/// `M g L³ / (48 EI)`.
+#[test]
+fn a_multi_axle_case_is_checked_against_independent_values() {
+    let config =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/verification/vbi2d-smooth.toml");
+    let closed_form = 5750.0 * 9.81 * 25f64.powi(3) / (48.0 * 4.86535e10);
+    let text = format!(
+        "[[case]]\nname = \"vbi2d early\"\nconfig = \"{}\"\nset = [\"vehicle.start=-1.0\"]\n\
+         tolerance = 1e-5\n[[case.points]]\ny = 0.0\nafd_max = 1.10924\nstatic_deflection = {closed_form:?}\n",
+        config.display()
+    );
+    let path = baseline("vbi2d.toml", &text);
+    let out = bridgedyn()
+        .args(["check", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("2 of 2 values within tolerance"),
+        "{stdout}"
+    );
+}

@@ -131,6 +131,11 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error> {
 
 fn run_case(plan: &CasePlan, baseline: &Path) -> Result<Summary, Error> {
     let scenario = config::load(&plan.config, &plan.overrides)?;
+    if let Some(config) = crate::sweep::multi_axle(&scenario) {
+        let summary = super::run_vehicle::compute(&scenario, config)?;
+        let (dx, span) = (scenario.plate.dx(), scenario.plate.span());
+        return Ok(summary.as_sweep_summary(dx, span));
+    }
     let vehicle = scenario
         .sprung_load()
         .map_err(|e| baseline_error(baseline, format!("{}: {e}", plan.name)))?;

@@ -387,19 +387,15 @@ fn paper_sprung_mass(config: &VehicleConfig) -> Option<(f64, f64)> {
     }
 }
 
-/// Why `check` cannot integrate this `[vehicle]` yet.
+/// Why the paper's crossing cannot integrate this `[vehicle]` (the
+/// multi-axle crossing runs it instead).
 pub(super) fn not_yet_runnable(config: &VehicleConfig) -> ConfigError {
     let reason = if config.speed.is_none() {
         "it has no speed: give vehicle.speed (m/s) or vehicle.speed_parameter".to_string()
     } else {
-        format!(
-            "this vehicle has {} bodies and {} axles: `run` and `sweep` integrate its \
-             multi-axle crossing, but `check` integrates only the paper's one spring and mass \
-             (one body on one axle with one wheel, no unsprung mass, no damping, \
-             vehicle.start = 0) so far",
-            config.description.bodies.len(),
-            config.description.axles.len()
-        )
+        "the paper's crossing integrates one spring and mass (one body on one axle with \
+         one wheel, no unsprung mass, no damping, vehicle.start = 0)"
+            .to_string()
     };
     ConfigError::OutOfRange {
         key: "vehicle".into(),
