@@ -9,7 +9,8 @@
 //! units, and every peak's estimated error (`*_error`, same units). An AF
 //! whose static extreme is negligible is `null`.
 
-use crate::crossing::{Crossing, Peak, RunResult};
+use crate::coupled::{AxleSummary, VehicleInfo};
+use crate::crossing::{Crossing, Peak, RunResult, SprungMass};
 use serde::{Deserialize, Serialize};
 
 /// Peaks of the interaction force `R/(Mg)`.
@@ -104,6 +105,12 @@ pub struct Summary {
     pub modes: usize,
     /// Accepted integration steps.
     pub steps: usize,
+    /// Each axle's forces over its static load while on the deck; for the
+    /// paper's sprung mass its one axle, `R/(Mg)`.
+    pub axles: Vec<AxleSummary>,
+    /// The vehicle: its weight, degrees of freedom and undamped frequencies
+    /// on a rigid road (cycles per unit of the config's time).
+    pub vehicle: VehicleInfo,
 }
 
 impl Summary {
@@ -133,8 +140,14 @@ impl Summary {
         notes
     }
 
-    /// The summary of `result`, held to `error_bound`.
-    pub fn new(crossing: &Crossing, result: &RunResult, error_bound: f64) -> Self {
+    /// The summary of `result`, the crossing of `vehicle`, held to
+    /// `error_bound`.
+    pub fn new(
+        crossing: &Crossing,
+        result: &RunResult,
+        vehicle: &SprungMass,
+        error_bound: f64,
+    ) -> Self {
         let (deflection_unit, moment_unit) = crossing.physical_units(result.weight);
         Self {
             interaction_force: ForceSummary {
@@ -186,6 +199,34 @@ impl Summary {
             model: crossing.model_name().into(),
             modes: crossing.basis.terms.len(),
             steps: result.steps,
+            axles: vec![AxleSummary {
+                position: 0.0,
+                static_load: result.weight,
+                force_max: result.force_max.value,
+                force_min: result.force_min.value,
+                x_at_force_max: result.force_max.x,
+                x_at_force_min: result.force_min.x,
+                force_max_error: result.force_max.error,
+                force_min_error: result.force_min.error,
+            }],
+            vehicle: sprung_mass_info(vehicle, result.weight),
         }
+    }
+}
+
+/// The paper's sprung mass as a vehicle: one bounce at `sqrt(k/M)/2π`, or
+/// no degree of freedom for a moving constant force.
+fn sprung_mass_info(vehicle: &SprungMass, weight: f64) -> VehicleInfo {
+    let (dofs, frequencies_hz) = if vehicle.omega2 > 0.0 {
+        let hz = vehicle.omega2.sqrt() / (2.0 * std::f64::consts::PI);
+        (vec!["body 0 bounce".to_string()], vec![hz])
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    VehicleInfo {
+        preset: None,
+        weight,
+        dofs,
+        frequencies_hz,
     }
 }

@@ -411,5 +411,5 @@ fn summary(crossing: &Crossing, s: &Scenario) -> Result<Summary, Error> {
     let sprung = crossing.sprung_mass(&vehicle, s.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(s, false))?;
     result.check(s.solver.max_error, s.solver.integration)?;
-    Ok(Summary::new(crossing, &result, s.solver.max_error))
+    Ok(Summary::new(crossing, &result, &sprung, s.solver.max_error))
 }

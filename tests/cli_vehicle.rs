@@ -379,3 +379,32 @@ fn a_multi_axle_sweep_is_its_single_runs() {
         assert_eq!(row[column("status")], "ok");
     }
 }
+
+/// A `[load]` run reports its one axle as a multi-axle run does, `R/(Mg)`
+/// on the deck, and its vehicle: one bounce at `δ1 p11 / 2π`, with `p11`
+/// from `bridgedyn modes`.
+#[test]
+fn a_load_run_reports_its_axle_and_vehicle() {
+    let summary = json_doc("run", &[FIG11]);
+    let axle = &summary["axles"][0];
+    let force = &summary["interaction_force"];
+    assert_eq!(summary["axles"].as_array().unwrap().len(), 1);
+    for (a, f) in [
+        ("force_max", "max"),
+        ("force_min", "min"),
+        ("x_at_force_max", "x_at_max"),
+        ("x_at_force_min", "x_at_min"),
+    ] {
+        assert_eq!(axle[a], force[f], "{a}");
+    }
+    let p11 = number(&json_doc("modes", &[FIG11])["modes"][0]["omega"]);
+    let vehicle = &summary["vehicle"];
+    assert_eq!(vehicle["dofs"], serde_json::json!(["body 0 bounce"]));
+    let hz = number(&vehicle["frequencies_hz"][0]);
+    assert!(
+        (hz / (0.6 * p11 / (2.0 * std::f64::consts::PI)) - 1.0).abs() < 1e-12,
+        "{hz}"
+    );
+    assert!((number(&vehicle["weight"]) / (18000.0 * 9.81) - 1.0).abs() < 1e-14);
+    assert!((number(&axle["static_load"]) / (18000.0 * 9.81) - 1.0).abs() < 1e-14);
+}

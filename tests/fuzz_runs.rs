@@ -102,7 +102,9 @@ fn batch(first: u64, count: u64) {
                     path.contains(".afd_max")
                         || path.contains(".afm_max")
                         || path.contains(".x_at_af")
-                        || path.ends_with("x_at_contact_lost"),
+                        || path.ends_with("x_at_contact_lost")
+                        // A string, not a number: `[load]` names no preset.
+                        || path.ends_with(".vehicle.preset"),
                     "case {case}: {path} is null"
                 ),
             }

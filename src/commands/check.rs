@@ -143,7 +143,12 @@ fn run_case(plan: &CasePlan, baseline: &Path) -> Result<Summary, Error> {
     let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(&scenario, false))?;
     result.check(scenario.solver.max_error, scenario.solver.integration)?;
-    Ok(Summary::new(&crossing, &result, scenario.solver.max_error))
+    Ok(Summary::new(
+        &crossing,
+        &result,
+        &sprung,
+        scenario.solver.max_error,
+    ))
 }
 
 /// Compares (and with `bless` rewrites) the expected values of one case,

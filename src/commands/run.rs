@@ -30,7 +30,7 @@ pub fn compute(scenario: &Scenario, record: bool) -> Result<RunOutcome, Error> {
     let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
     let result = crossing.run(&sprung, &RunOptions::of(scenario, record))?;
     result.check(scenario.solver.max_error, scenario.solver.integration)?;
-    let summary = Summary::new(&crossing, &result, scenario.solver.max_error);
+    let summary = Summary::new(&crossing, &result, &sprung, scenario.solver.max_error);
     for note in summary.null_amplifications(crossing.largest_statics) {
         eprintln!("warning: {note}");
     }

@@ -10,7 +10,7 @@ use super::run::{VehicleCrossing, VehicleRun};
 use crate::Error;
 use crate::crossing::NEGLIGIBLE_STATIC;
 use crate::summary::{ForceSummary, PointSummary as SweepPoint, Summary};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One extreme with where it happens and its error estimate.
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -24,7 +24,7 @@ pub struct Extreme {
 }
 
 /// The vehicle as run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VehicleInfo {
     /// `vehicle.preset`, if any.
     pub preset: Option<String>,
@@ -37,7 +37,7 @@ pub struct VehicleInfo {
 }
 
 /// One axle's forces.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AxleSummary {
     /// Metres behind the front axle.
     pub position: f64,
@@ -273,6 +273,8 @@ impl VehicleSummary {
             model: self.model.to_string(),
             modes: self.modes,
             steps: self.steps.0,
+            axles: self.axles.clone(),
+            vehicle: self.vehicle.clone(),
         }
     }
 

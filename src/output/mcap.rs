@@ -211,6 +211,53 @@ pub fn summary_schema() -> Value {
             ),
             ("modes", json!({"type": "integer", "minimum": 1})),
             ("steps", json!({"type": "integer", "minimum": 1})),
+            ("axles", array(axle_schema(), "each axle, front first")),
+            ("vehicle", summary_vehicle_schema()),
+        ],
+    )
+}
+
+/// One axle of the summary: forces over its static load, on the deck.
+fn axle_schema() -> Value {
+    object(
+        None,
+        vec![
+            ("position", number("metres behind the front axle")),
+            ("static_load", number("the axle's static load")),
+            ("force_max", number("largest force over the static load")),
+            ("force_min", number("smallest force over the static load")),
+            (
+                "x_at_force_max",
+                number("front axle position / a of force_max"),
+            ),
+            (
+                "x_at_force_min",
+                number("front axle position / a of force_min"),
+            ),
+            ("force_max_error", number("estimated error of force_max")),
+            ("force_min_error", number("estimated error of force_min")),
+        ],
+    )
+}
+
+/// The vehicle of the summary.
+fn summary_vehicle_schema() -> Value {
+    object(
+        None,
+        vec![
+            (
+                "preset",
+                json!({"type": ["string", "null"], "description": "vehicle.preset"}),
+            ),
+            ("weight", number("the vehicle's weight")),
+            (
+                "dofs",
+                array(json!({"type": "string"}), "degrees of freedom"),
+            ),
+            (
+                "frequencies_hz",
+                array(number("undamped, on a rigid road"), "ascending"),
+            ),
         ],
     )
 }
