@@ -223,6 +223,27 @@ fn bad_vehicles_are_refused_by_key() {
         &["vehicle", typo.to_str().unwrap()],
         &["typo.toml:6:1:", "sprung"],
     );
+    let truck = "configs/vehicles/two-axle-truck.toml";
+    refused(
+        &["run", truck, "--set", "vehicle.speed=1e-6"],
+        &["would take about", "raise vehicle.speed"],
+    );
+    refused(
+        &["run", truck, "--set", "vehicle.start=50"],
+        &["vehicle.start = 50", "before the end of the span"],
+    );
+    refused(
+        &["run", FIG11, "--set", "bridge.damping=0.02"],
+        &["bridge.damping = 0.02", "undamped"],
+    );
+    refused(
+        &["run", FIG11, "--set", "bridge.damping=1"],
+        &["bridge.damping = 1", "[0, 1)"],
+    );
+    refused(
+        &["run", FIG11, "--set", "bridge.damping_model=viscous"],
+        &["bridge.damping_model", "\"rayleigh\""],
+    );
     let fig11 = std::fs::read_to_string(FIG11).unwrap();
     let both = write(
         "both.toml",

@@ -164,6 +164,7 @@ impl VehicleCrossing {
                 largest: crate::crossing::schedule::round_down(1.0 / (2.0 * PI)),
             });
         }
+        check_cost(&system, step)?;
         let mut crossing = Self {
             system,
             statics,
@@ -427,6 +428,41 @@ fn point_inertia(basis: &ModalBasis, system: &MultiAxleSystem) -> (Vec<Vec<f64>>
         per_point(&|t| &t.deflection_shape),
         per_point(&|t| &t.moment_shape),
     )
+}
+
+/// Refuses a crossing that never reaches the deck, or whose run and
+/// companion would exceed [`crate::crossing::schedule::MAX_STEPS`] steps or
+/// [`crate::crossing::schedule::MAX_WORK`] step-coordinates.
+fn check_cost(system: &MultiAxleSystem, step: f64) -> Result<(), Error> {
+    use crate::crossing::schedule::{MAX_STEPS, MAX_WORK};
+    let end = system.end_time();
+    if end.is_nan() || end <= 0.0 || system.start >= system.span {
+        return Err(Error::Usage(format!(
+            "vehicle.start = {}: the front axle must start before the end of the span \
+             ({} m), so that the vehicle crosses the deck",
+            crate::config::display_number(system.start),
+            crate::config::display_number(system.span)
+        )));
+    }
+    // The run at h and its companion at h/2.
+    let steps = 3.0 * end / step;
+    let coordinates = system.dimension() as f64;
+    if steps <= MAX_STEPS as f64 && steps * coordinates <= MAX_WORK {
+        return Ok(());
+    }
+    Err(Error::Usage(format!(
+        "the crossing and its error estimate would take about {} steps of {} coordinates \
+         (a crossing of {} s from vehicle.start = {} m at vehicle.speed = {} m/s); at most {} \
+         steps and {} step-coordinates are allowed: raise vehicle.speed, start closer to the \
+         bridge, retain fewer modes (solver.n, solver.m), or raise solver.step",
+        crate::config::display_number(steps.round()),
+        coordinates,
+        crate::config::display_number(end),
+        crate::config::display_number(system.start),
+        crate::config::display_number(system.speed),
+        crate::config::display_number(MAX_STEPS as f64),
+        crate::config::display_number(MAX_WORK)
+    )))
 }
 
 /// The shortest period among the bridge's modes and the vehicle's own.
