@@ -26,9 +26,10 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
   [bridge] span a, width b (> 0); dx, dy (rigidities, > 0); h = d1 + 2 Dxy
            (> d1); d1 (default 0, below min(h, sqrt(dx dy))); rho (mass per
            area, > 0); model \"plate\" (default) or \"beam\"; damping: a
-           ratio of critical in [0, 1) (default 0; the paper's crossing
-           needs 0), damping_model \"modal\" (default, every mode) or
-           \"rayleigh\" (alpha M + beta K matched at the two lowest modes)
+           ratio of critical in [0, 1) (default 0; [load] needs 0, a
+           [vehicle] on a damped bridge takes the multi-axle crossing);
+           damping_model \"modal\" (default, every mode) or \"rayleigh\"
+           (alpha M + beta K matched at the two lowest modes)
   [load]   lane c/b (default 0; |lane| + patch a/b <= 0.5); patch e/a
            (default 0.025, in [1e-100, 0.5)); the vehicle either as
            speed_parameter alpha (0, 10], frequency_ratio delta1 (0, or

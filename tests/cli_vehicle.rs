@@ -89,6 +89,28 @@ fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
     }
 }
 
+/// The paper's sprung mass as a `[vehicle]` on a damped bridge runs the
+/// multi-axle crossing, and damping lowers the peak deflection.
+#[test]
+fn a_damped_bridge_takes_the_multi_axle_crossing() {
+    let undamped = json_doc("run", &[VBI2D_SMOOTH]);
+    let damped = json_doc("run", &[VBI2D_SMOOTH, "--set", "bridge.damping=0.05"]);
+    assert!(
+        damped["axles"].is_array() && damped["steps"].is_array(),
+        "{damped}"
+    );
+    let deflection = |s: &Value| {
+        let max = &s["points"][0]["deflection_max"];
+        max.as_f64().unwrap_or_else(|| number(&max["value"]))
+    };
+    assert!(
+        deflection(&damped) < deflection(&undamped),
+        "{} against {}",
+        deflection(&damped),
+        deflection(&undamped)
+    );
+}
+
 /// VBI-2D's verification case (a sprung mass at 25 m/s on a 25 m beam,
 /// smooth road): DAF 1.10924 from an independent converged modal solution,
 /// 4.18545e-4 m at t = 0.436 s from VBI-2D at its 1 ms Newmark step, and

@@ -338,8 +338,9 @@ impl Scenario {
             return Err(out_of_range(
                 "bridge.damping",
                 display_number(self.damping.ratio),
-                "the paper's crossing has an undamped bridge: a damped bridge is integrated \
-                 only by the multi-axle crossing, which is not implemented yet; give 0",
+                "the paper's crossing ([load]) has an undamped bridge: give the vehicle as a \
+                 [vehicle] (for the paper's sprung mass, one body on one axle with no unsprung \
+                 mass) to cross a damped bridge, or give 0",
             ));
         }
         if let Some(vehicle) = self.load.vehicle {
@@ -569,7 +570,12 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     let (load, vehicle) = match raw.vehicle {
         Some(section) => {
             let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
-            (vehicle::as_paper_load(&config), Some(config))
+            let mut load = vehicle::as_paper_load(&config);
+            if damping.ratio > 0.0 {
+                // The paper's crossing is undamped: the multi-axle one runs it.
+                load.vehicle = None;
+            }
+            (load, Some(config))
         }
         None => (
             load::validate_load(raw.load.unwrap_or_default(), &plate)?,
