@@ -196,3 +196,27 @@ fn a_very_slow_crossing_is_static() {
     assert!((s.interaction_force[0].value - 1.0).abs() < 1e-3);
     let _ = crossing::NEGLIGIBLE_STATIC;
 }
+
+/// A lone output point far from the vehicle's lane is judged against the
+/// static response on the vehicle's centre line (measured by a second run
+/// with that point): below 1e-3 of it, the factors are null, and the run
+/// still reports the point's extremes.
+#[test]
+fn a_lone_far_point_has_no_amplification_factor() {
+    let wide = |point: &str| {
+        let overrides = [
+            "bridge.width=200".to_string(),
+            "vehicle.lane=-0.45".into(),
+            format!("output.points=[{point}]"),
+            "vehicle.start=-1.0".into(),
+        ];
+        summary(&load("quarter-car", &overrides)).unwrap()
+    };
+    let (far, centre) = (wide("0.45"), wide("-0.45"));
+    let (far, centre) = (&far.points[0], &centre.points[0]);
+    let ratio = far.static_deflection.value.abs() / centre.static_deflection.value.abs();
+    assert!(ratio < 1e-3, "{ratio:e}");
+    assert_eq!((far.afd_max, far.afm_max), (None, None));
+    assert!(far.deflection_max.value.is_finite() && far.deflection_max.value != 0.0);
+    assert!(centre.afd_max.is_some());
+}

@@ -61,6 +61,10 @@ pub struct VehicleCrossing {
     deflection_unit: f64,
     /// The static extremes `(S_D, S_M)` per point.
     pub references: Vec<(StaticExtreme, StaticExtreme)>,
+    /// `(|S_D|, |S_M|)` of the largest among the points and the vehicle's
+    /// centre line, beside which a point's static extreme is negligible
+    /// ([`crate::crossing::NEGLIGIBLE_STATIC`], as §5 of `docs/model.md`).
+    pub largest_statics: (f64, f64),
     /// The static load of each axle, N.
     pub axle_loads: Vec<f64>,
     /// The axles' positions behind the front axle, m.
@@ -165,6 +169,11 @@ impl VehicleCrossing {
             });
         }
         check_cost(&system, step)?;
+        // The vehicle's centre line as a reference point, so that a lone
+        // point far from the lanes is judged against the response under them.
+        let mut on_centre = scenario.clone();
+        on_centre.output.points = vec![config.lane];
+        let centre_statics = LaneStatics::new(&on_centre, &lanes, config.patch)?;
         let mut crossing = Self {
             system,
             statics,
@@ -173,6 +182,7 @@ impl VehicleCrossing {
             moment_inertia,
             deflection_unit,
             references: Vec::new(),
+            largest_statics: (0.0, 0.0),
             axle_loads: vehicle.static_axle_loads(),
             axle_positions: config
                 .description
@@ -183,7 +193,13 @@ impl VehicleCrossing {
             step,
             shortest_period: shortest,
         };
-        crossing.references = crossing.static_references();
+        crossing.references = crossing.static_references(&crossing.statics, crossing.points.len());
+        let centre = crossing.static_references(&centre_statics, 1)[0];
+        let largest = |pick: &dyn Fn(&(StaticExtreme, StaticExtreme)) -> f64| {
+            let all = crossing.references.iter().chain([&centre]);
+            all.map(|r| pick(r).abs()).fold(f64::MIN_POSITIVE, f64::max)
+        };
+        crossing.largest_statics = (largest(&|r| r.0.value), largest(&|r| r.1.value));
         Ok(crossing)
     }
 
@@ -195,13 +211,18 @@ impl VehicleCrossing {
         }
     }
 
-    fn static_references(&self) -> Vec<(StaticExtreme, StaticExtreme)> {
+    /// The quasi-static crossing's extremes at the `points` of `statics`.
+    fn static_references(
+        &self,
+        statics: &LaneStatics,
+        points: usize,
+    ) -> Vec<(StaticExtreme, StaticExtreme)> {
         let a = self.system.span;
         let behind: Vec<f64> = self.system.wheels.iter().map(|w| w.behind / a).collect();
         let forces: Vec<f64> = self.system.wheels.iter().map(|w| w.static_load).collect();
-        (0..self.points.len())
+        (0..points)
             .map(|i| {
-                let (d, m) = self.statics.extremes(i, &behind, &forces, STATIC_SAMPLES);
+                let (d, m) = statics.extremes(i, &behind, &forces, STATIC_SAMPLES);
                 let scale = |e: StaticExtreme, unit: f64| StaticExtreme {
                     value: e.value * unit,
                     x: e.x,
@@ -321,6 +342,9 @@ struct Sampler {
     forces: Vec<f64>,
     positions: Vec<f64>,
     values: Vec<f64>,
+    /// Kept across steps, so that sampling allocates nothing per step.
+    on: Vec<bool>,
+    times: Vec<(f64, bool)>,
 }
 
 impl Sampler {
@@ -334,6 +358,8 @@ impl Sampler {
             forces: vec![0.0; wheels],
             positions: vec![0.0; wheels],
             values: vec![0.0; crossing.layout().count()],
+            on: Vec::with_capacity(wheels),
+            times: Vec::new(),
         }
     }
 
@@ -351,7 +377,10 @@ impl Sampler {
         // difference between the two also measures the sampling's error.
         let spacing = SAMPLE_SPACING * crossing.shortest_period * (h_nominal / crossing.step);
         let samples = (h / spacing).ceil().max(1.0) as usize;
-        let on = crossing.system.on_deck(0.5 * (step.t0 + step.t1));
+        let mut on = std::mem::take(&mut self.on);
+        crossing
+            .system
+            .on_deck_into(0.5 * (step.t0 + step.t1), &mut on);
         // A span's first step is sampled from its start; later steps from
         // their first interior point (the last step sampled the rest).
         let starts_span = marks.boundaries.contains(&step.t0);
@@ -361,12 +390,12 @@ impl Sampler {
             .iter()
             .copied()
             .filter(|&t| t > step.t0 && t < step.t1);
-        let mut times: Vec<(f64, bool)> = (first..=samples)
-            .map(|k| (step.t0 + h * k as f64 / samples as f64, false))
-            .chain(inside.map(|t| (t, true)))
-            .collect();
+        let mut times = std::mem::take(&mut self.times);
+        times.clear();
+        times.extend((first..=samples).map(|k| (step.t0 + h * k as f64 / samples as f64, false)));
+        times.extend(inside.map(|t| (t, true)));
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (t, kink) in times {
+        for &(t, kink) in &times {
             if t == step.t1 {
                 self.q.copy_from_slice(step.q1);
                 self.v.copy_from_slice(step.v1);
@@ -398,6 +427,8 @@ impl Sampler {
                 at_boundary && t == step.t0,
             );
         }
+        self.on = on;
+        self.times = times;
     }
 }
 
@@ -524,13 +555,7 @@ impl VehicleCrossing {
     fn units(&self) -> Vec<f64> {
         let layout = self.layout();
         let mut units = vec![1.0; layout.count()];
-        let largest = |pick: &dyn Fn(&(StaticExtreme, StaticExtreme)) -> f64| {
-            self.references
-                .iter()
-                .map(|r| pick(r).abs())
-                .fold(f64::MIN_POSITIVE, f64::max)
-        };
-        let (largest_d, largest_m) = (largest(&|r| r.0.value), largest(&|r| r.1.value));
+        let (largest_d, largest_m) = self.largest_statics;
         for (i, (d, m)) in self.references.iter().enumerate() {
             let k = layout.point(i);
             let unit = |value: f64, largest: f64| {

@@ -164,8 +164,13 @@ impl VehicleSummary {
             .zip(&run.maxima)
             .zip(&run.units)
             .enumerate()
-            .filter(|(_, ((_, m), _))| m.value.is_finite())
-            .map(|(k, ((e, m), u))| (k, e / m.value.abs().max(*u)))
+            // A peak or estimate that is not a finite number has no finite
+            // relative estimate: the run exits 3.
+            .map(|(k, ((e, m), u))| {
+                let relative = e / m.value.abs().max(*u);
+                let finite = m.value.is_finite() && relative.is_finite();
+                (k, if finite { relative } else { f64::INFINITY })
+            })
             .fold(
                 (0, 0.0),
                 |best, next| if next.1 > best.1 { next } else { best },
@@ -286,7 +291,8 @@ impl VehicleSummary {
             .map(|p| {
                 format!(
                     "at y/b = {}: a static extreme is zero or below {NEGLIGIBLE_STATIC} of the \
-                     largest among the points, so its amplification factor is null",
+                     largest among the points and the vehicle's centre line, so its \
+                     amplification factor is null",
                     p.y
                 )
             })
@@ -301,14 +307,7 @@ fn point_summary(
 ) -> PointSummary {
     let k = crossing.layout().point(i);
     let (d, m) = crossing.references[i];
-    let largest = |pick: &dyn Fn(usize) -> f64| {
-        (0..crossing.points.len())
-            .map(pick)
-            .map(f64::abs)
-            .fold(0.0, f64::max)
-    };
-    let largest_d = largest(&|p| crossing.references[p].0.value);
-    let largest_m = largest(&|p| crossing.references[p].1.value);
+    let (largest_d, largest_m) = crossing.largest_statics;
     let factor = |reference: f64, largest: f64, max: Extreme, min: Extreme| {
         let meaningful = reference != 0.0 && reference.abs() > NEGLIGIBLE_STATIC * largest;
         if !meaningful {

@@ -244,13 +244,18 @@ impl MultiAxleSystem {
 impl MultiAxleSystem {
     /// Which wheels are on the deck at `t` (`0 < x_w < a`).
     pub fn on_deck(&self, t: f64) -> Vec<bool> {
-        self.wheels
-            .iter()
-            .map(|w| {
-                let x = self.wheel_position(w, t);
-                x > 0.0 && x < self.span
-            })
-            .collect()
+        let mut on = Vec::with_capacity(self.wheels.len());
+        self.on_deck_into(t, &mut on);
+        on
+    }
+
+    /// [`Self::on_deck`] into `on`, reusing its storage.
+    pub fn on_deck_into(&self, t: f64, on: &mut Vec<bool>) {
+        on.clear();
+        on.extend(self.wheels.iter().map(|w| {
+            let x = self.wheel_position(w, t);
+            x > 0.0 && x < self.span
+        }));
     }
 
     /// The spans of `[0, end_time]` between wheels entering or leaving the
