@@ -92,10 +92,37 @@ impl Sample {
     }
 }
 
-/// Collects samples during a run.
-pub struct Recorder {
+/// Which step ends a recording keeps: the first to enter each cell of the
+/// grid `t_end / max_samples`, so that at most `max_samples + 1` are kept.
+#[derive(Debug, Clone, Copy)]
+pub struct Thinning {
     cell: f64,
     last_cell: f64,
+}
+
+impl Thinning {
+    /// At most `max_samples` cells over `[0, t_end]`.
+    pub fn new(t_end: f64, max_samples: usize) -> Self {
+        Self {
+            cell: t_end / max_samples as f64,
+            last_cell: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Whether `t` opens a new cell; if so, it is taken.
+    pub fn admits(&mut self, t: f64) -> bool {
+        let cell = (t / self.cell).floor();
+        if cell > self.last_cell {
+            self.last_cell = cell;
+            return true;
+        }
+        false
+    }
+}
+
+/// Collects samples during a run.
+pub struct Recorder {
+    thinning: Thinning,
     samples: Vec<Sample>,
     peaks: Vec<Sample>,
 }
@@ -104,8 +131,7 @@ impl Recorder {
     /// A recorder of at most `max_samples` step samples over `[0, t_end]`.
     pub fn new(t_end: f64, max_samples: usize) -> Self {
         Self {
-            cell: t_end / max_samples as f64,
-            last_cell: f64::NEG_INFINITY,
+            thinning: Thinning::new(t_end, max_samples),
             samples: Vec::new(),
             peaks: Vec::new(),
         }
@@ -114,14 +140,11 @@ impl Recorder {
     /// Records the step's end if it opens a new cell (and the start of the
     /// first step).
     pub fn observe(&mut self, responses: &Responses<'_>, step: &Step<'_>) {
-        if self.samples.is_empty() {
+        if self.samples.is_empty() && self.thinning.admits(step.t0) {
             self.samples
                 .push(Sample::of(responses, step.t0, step.q0, step.a0));
-            self.last_cell = (step.t0 / self.cell).floor();
         }
-        let cell = (step.t1 / self.cell).floor();
-        if cell > self.last_cell {
-            self.last_cell = cell;
+        if self.thinning.admits(step.t1) {
             self.samples
                 .push(Sample::of(responses, step.t1, step.q1, step.a1));
         }

@@ -302,6 +302,12 @@ fn step_loop<const S: usize>(
             reason: "this method is for q'' = f(t, q); the system depends on q'",
         });
     }
+    // The last stage is f(t + h, q₁, v₁) when its position row is b̄ and,
+    // for a damped system, its velocity row is b too.
+    let fsal = tableau.fsal
+        && (!velocity
+            || (tableau.a.is_some_and(|a| a[S - 1] == tableau.b)
+                && tableau.a_bar[S - 1] == tableau.b_bar));
     let (mut h, adaptive) = first_step(tableau, control, t0, t_end)?;
     let span = t_end - t0;
     // Stages identical in position (and, for velocity-free systems, so in
@@ -430,7 +436,7 @@ fn step_loop<const S: usize>(
             h = (step * factor).min(max_step);
         }
         let t_new = if last { t_end } else { t + step };
-        if tableau.fsal && !velocity {
+        if fsal {
             ws.a_new.copy_from_slice(&ws.stages[(S - 1) * n..S * n]);
         } else {
             system.accel(t_new, &ws.q_new, &ws.v_new, &mut ws.a_new);

@@ -9,6 +9,8 @@
 //!   stages for damped systems: the paper's fixed-step scheme;
 //! - [`tableau::DEP_RKN64`], the embedded RKN6(4)6FM pair of Dormand,
 //!   El-Mikkawy and Prince (1987), for error control;
+//! - [`tableau::DOPRI54`], the Dormand-Prince pair RK5(4) in Nyström form,
+//!   for error control on damped systems;
 //! - [`integrate`], one loop for fixed and adaptive steps, which lands exactly
 //!   on the stop time, never allocates, and calls an [`Observer`] with every
 //!   accepted step and its quintic Hermite dense output ([`dense`]).

@@ -133,3 +133,125 @@ pub const DEP_RKN64: Tableau<6> = Tableau {
     ],
     fsal: true,
 };
+
+/// The Runge-Kutta method `(A, b, c)` with embedded weights `b̂`, written as
+/// a Nyström method for `q'' = f(t, q, q')`: applied to `q' = v, v' = f`, its
+/// stages are `V_i = v + h Σ_j a_ij K_j` and `Q_i = q + h Σ_j a_ij V_j =
+/// q + c_i h v + h² Σ_k (A²)_ik K_k`, so `ā = A²`, `a = A`, `b̄ = bA`,
+/// `b = b` (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.14, eq. 14.2).
+/// The method keeps the order of the Runge-Kutta method it comes from.
+#[allow(clippy::too_many_arguments)]
+const fn nystrom_of_runge_kutta<const S: usize>(
+    name: &'static str,
+    order: u32,
+    embedded_order: u32,
+    c: [f64; S],
+    a: [[f64; S]; S],
+    b: [f64; S],
+    b_hat: [f64; S],
+    fsal: bool,
+) -> Tableau<S> {
+    let mut a_bar = [[0.0; S]; S];
+    let mut i = 0;
+    while i < S {
+        a_bar[i] = times(&a[i], &a);
+        i += 1;
+    }
+    Tableau {
+        name,
+        order,
+        embedded_order,
+        c,
+        a_bar,
+        a: Some(a),
+        b_bar: times(&b, &a),
+        b,
+        b_bar_hat: times(&b_hat, &a),
+        b_hat,
+        fsal,
+    }
+}
+
+/// The row vector `w A`.
+const fn times<const S: usize>(w: &[f64; S], a: &[[f64; S]; S]) -> [f64; S] {
+    let mut out = [0.0; S];
+    let mut k = 0;
+    while k < S {
+        let mut sum = 0.0;
+        let mut j = 0;
+        while j < S {
+            sum += w[j] * a[j][k];
+            j += 1;
+        }
+        out[k] = sum;
+        k += 1;
+    }
+    out
+}
+
+/// The Dormand-Prince pair RK5(4)7M (J. R. Dormand and P. J. Prince, "A
+/// family of embedded Runge-Kutta formulae", *J. Comput. Appl. Math.* 6
+/// (1980) 19-26; the coefficients as in Hairer, Nørsett & Wanner, *Solving
+/// ODEs I*, Table II.5.2) in Nyström form ([`nystrom_of_runge_kutta`]): a
+/// fifth-order method with an embedded fourth-order solution for damped
+/// systems `q'' = f(t, q, q')`, which [`DEP_RKN64`] does not handle. Its last
+/// stage is `f(t + h, q₁, v₁)`, positions and velocities both, so it is
+/// first same as last for damped systems too.
+pub const DOPRI54: Tableau<7> = nystrom_of_runge_kutta(
+    "DOPRI5(4) as RKN",
+    5,
+    4,
+    [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0],
+    [
+        [0.0; 7],
+        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0, 0.0],
+        [
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+            0.0,
+            0.0,
+        ],
+        [
+            35.0 / 384.0,
+            0.0,
+            500.0 / 1113.0,
+            125.0 / 192.0,
+            -2187.0 / 6784.0,
+            11.0 / 84.0,
+            0.0,
+        ],
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+        0.0,
+    ],
+    [
+        5179.0 / 57600.0,
+        0.0,
+        7571.0 / 16695.0,
+        393.0 / 640.0,
+        -92097.0 / 339200.0,
+        187.0 / 2100.0,
+        1.0 / 40.0,
+    ],
+    true,
+);

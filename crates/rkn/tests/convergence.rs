@@ -1,7 +1,7 @@
 //! The integrators against exact solutions: observed orders, tolerance
 //! proportionality, long Kepler runs, dense output and step bookkeeping.
 
-use rkn::tableau::{DEP_RKN64, RKN4, Tableau};
+use rkn::tableau::{DEP_RKN64, DOPRI54, RKN4, Tableau};
 use rkn::{
     DampedSecondOrderSystem, Flow, Ignore, SecondOrderSystem, Step, StepControl, Undamped,
     Workspace, integrate,
@@ -155,6 +155,76 @@ fn rkn4_order_is_four_with_damping() {
         (3.8..=4.2).contains(&order),
         "errors {errors:?}, order {order}"
     );
+}
+
+/// Dormand-Prince in Nyström form keeps order five on a damped system, and
+/// its embedded solution order four.
+#[test]
+fn dopri54_order_is_five_with_damping() {
+    let system = Damped {
+        omega: 3.0,
+        zeta: 0.1,
+    };
+    let wd = 3.0 * (1.0f64 - 0.01).sqrt();
+    let t = 5.0_f64;
+    let exact = (-0.3 * t).exp() * ((wd * t).cos() + 0.3 / wd * (wd * t).sin());
+    let errors = fixed_errors(&system, &DOPRI54, exact, t, &[0.1, 0.05, 0.025]);
+    let order = observed_order(&errors);
+    println!("DOPRI5(4) as RKN, damped: observed order {order:.3}");
+    assert!(
+        (4.7..=5.3).contains(&order),
+        "errors {errors:?}, order {order}"
+    );
+    // The embedded solution alone: the same tableau with b̂ as its weights.
+    let embedded = Tableau {
+        b_bar: DOPRI54.b_bar_hat,
+        b: DOPRI54.b_hat,
+        fsal: false,
+        ..DOPRI54
+    };
+    let errors = fixed_errors(&system, &embedded, exact, t, &[0.1, 0.05, 0.025]);
+    let order = observed_order(&errors);
+    println!("DOPRI5(4)'s embedded solution, damped: observed order {order:.3}");
+    assert!(
+        (3.7..=4.3).contains(&order),
+        "errors {errors:?}, order {order}"
+    );
+}
+
+/// Under error control on a damped system, the error follows the
+/// tolerance, and first-same-as-last saves one evaluation per step.
+#[test]
+fn dopri54_adaptive_error_follows_the_tolerance_with_damping() {
+    let system = Damped {
+        omega: 20.0,
+        zeta: 0.05,
+    };
+    let wd = 20.0 * (1.0f64 - 0.0025).sqrt();
+    let t = 2.0_f64;
+    let exact = (-t).exp() * ((wd * t).cos() + 1.0 / wd * (wd * t).sin());
+    let mut errors = Vec::new();
+    for tol in [1e-6, 1e-8, 1e-10] {
+        let (q, outcome) = final_state(
+            &system,
+            &DOPRI54,
+            StepControl::tolerance(tol),
+            t,
+            &[1.0],
+            &[0.0],
+        );
+        let error = (q[0] - exact).abs();
+        println!("DOPRI5(4), tolerance {tol:e}: error {error:.3e}");
+        assert!(error <= 100.0 * tol, "tolerance {tol:e}: error {error:e}");
+        let stats = outcome.stats;
+        assert_eq!(
+            stats.evaluations,
+            1 + 6 * (stats.accepted + stats.rejected),
+            "six new stages per step, the seventh reused"
+        );
+        errors.push(error);
+    }
+    let slope = (errors[0] / errors[2]).log10() / 4.0;
+    assert!((0.7..=1.3).contains(&slope), "errors {errors:?}");
 }
 
 /// The pair's sixth-order solution, stepped at fixed sizes.

@@ -9,7 +9,7 @@
 //! method is of order `p` when `Σ b_i Φ_i(t) = 1/γ(t)` for `|t| <= p` and
 //! `Σ b̄_i Φ_i(t) = 1/((|t| + 1) γ(t))` for `|t| <= p - 1`.
 
-use rkn::tableau::{DEP_RKN64, RKN4, Tableau};
+use rkn::tableau::{DEP_RKN64, DOPRI54, RKN4, Tableau};
 
 #[derive(Debug, Clone)]
 struct Fat(Vec<Option<Fat>>);
@@ -136,5 +136,34 @@ fn rows_and_fsal_are_consistent() {
     // The generator reaches every size, with the right number of vertices.
     for size in 1..=6 {
         assert!(trees(size).iter().all(|t| t.size() == size) && !trees(size).is_empty());
+    }
+}
+
+/// Dormand-Prince in Nyström form meets the Nyström conditions of order
+/// five (and its embedded solution those of four), since the Runge-Kutta
+/// method it is written from has those orders; its last rows are `b̄` and
+/// `b`, so it is first same as last with velocities too.
+#[test]
+fn dopri54_meets_the_conditions_of_orders_five_and_four() {
+    let t = &DOPRI54;
+    assert!(
+        worst(t, &t.b_bar, &t.b, 5) <= 1e-14,
+        "{:e}",
+        worst(t, &t.b_bar, &t.b, 5)
+    );
+    assert!(
+        worst(t, &t.b_bar_hat, &t.b_hat, 4) <= 1e-14,
+        "{:e}",
+        worst(t, &t.b_bar_hat, &t.b_hat, 4)
+    );
+    assert!(worst(t, &t.b_bar, &t.b, 6) > 1e-6, "order five only");
+    assert!(
+        worst(t, &t.b_bar_hat, &t.b_hat, 5) > 1e-6,
+        "order four only"
+    );
+    assert_eq!(t.a_bar[6], t.b_bar);
+    assert_eq!(t.a.unwrap()[6], t.b);
+    for (c, row) in t.c.iter().zip(t.a.unwrap()) {
+        assert!((row.iter().sum::<f64>() - c).abs() <= 1e-15);
     }
 }
