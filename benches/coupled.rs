@@ -13,6 +13,9 @@ use rkn::{Ignore, StepControl, tableau::RKN4};
 use std::hint::black_box;
 use std::path::Path;
 
+/// The default step, a tenth of the shortest period.
+const PAPER_STEP: config::Integration = config::Integration::PaperFixed { step: 0.1 };
+
 fn system(harmonics: &str) -> MultiAxleSystem {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
@@ -33,12 +36,12 @@ fn bench_run(c: &mut Criterion) {
         let modes = if harmonics == "[1]" { 5 } else { 15 };
         c.bench_function(
             &format!("coupled/setup_tractor_semitrailer_{modes}_modes"),
-            |b| b.iter(|| VehicleCrossing::new(black_box(&scenario), vehicle, 0.1).unwrap()),
+            |b| b.iter(|| VehicleCrossing::new(black_box(&scenario), vehicle, PAPER_STEP).unwrap()),
         );
-        let crossing = VehicleCrossing::new(&scenario, vehicle, 0.1).unwrap();
+        let crossing = VehicleCrossing::new(&scenario, vehicle, PAPER_STEP).unwrap();
         c.bench_function(
             &format!("coupled/run_tractor_semitrailer_{modes}_modes"),
-            |b| b.iter(|| black_box(&crossing).run().unwrap()),
+            |b| b.iter(|| black_box(&crossing).run(None).unwrap()),
         );
     }
 }

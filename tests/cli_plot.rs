@@ -1007,6 +1007,15 @@ fn foxglove_layout_plots_channels_a_run_writes() {
         mcap.to_str().unwrap(),
     ]);
     let (vehicle, midspan) = messages(&mcap);
+    // A multi-axle run writes the same channels, with more wheels and DOFs.
+    let semi = scratch("layout-semi.mcap");
+    ok(&[
+        "run",
+        "configs/vehicles/tractor-semitrailer.toml",
+        "-o",
+        semi.to_str().unwrap(),
+    ]);
+    let (semi_vehicle, semi_midspan) = messages(&semi);
     let panels = layout["configById"].as_object().unwrap();
     assert!(panels.len() >= 3);
     let mut plotted = Vec::new();
@@ -1029,15 +1038,23 @@ fn foxglove_layout_plots_channels_a_run_writes() {
             .collect();
         for path in std::iter::once(x).chain(ys.iter().copied()) {
             let (topic, fields) = path.split_once('.').unwrap();
-            let sample = match topic {
-                "/vehicle" => &vehicle[vehicle.len() / 2],
-                "/midspan" => &midspan[midspan.len() / 2],
+            let samples = match topic {
+                "/vehicle" => [
+                    &vehicle[vehicle.len() / 2],
+                    &semi_vehicle[semi_vehicle.len() / 2],
+                ],
+                "/midspan" => [
+                    &midspan[midspan.len() / 2],
+                    &semi_midspan[semi_midspan.len() / 2],
+                ],
                 other => panic!("{id} plots {other}, which a run does not write"),
             };
-            assert!(
-                resolve(sample, fields).is_some_and(Value::is_number),
-                "{id}: {path} is not a number in a {topic} message"
-            );
+            for sample in samples {
+                assert!(
+                    resolve(sample, fields).is_some_and(Value::is_number),
+                    "{id}: {path} is not a number in a {topic} message"
+                );
+            }
             assert_eq!(
                 topic,
                 x.split_once('.').unwrap().0,
@@ -1048,6 +1065,7 @@ fn foxglove_layout_plots_channels_a_run_writes() {
     }
     for needed in [
         "/vehicle.interaction_force",
+        "/vehicle.wheels[0].force",
         "/midspan.points[0].afm",
         "/midspan.points[0].afd",
     ] {

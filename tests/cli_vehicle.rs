@@ -286,22 +286,38 @@ fn bad_vehicles_are_refused_by_key() {
     );
 }
 
-/// The multi-axle run writes no MCAP yet: `-o` is refused before any
-/// output is written, and `--summary` is written whole.
-#[test]
-fn a_multi_axle_run_refuses_mcap_and_writes_its_summary() {
+/// The `/vehicle` and `/midspan` messages of an MCAP.
+fn messages(path: &std::path::Path) -> (Vec<Value>, Vec<Value>) {
+    let bytes = std::fs::read(path).unwrap();
+    let (mut vehicle, mut midspan) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/vehicle" => vehicle.push(v),
+            "/midspan" => midspan.push(v),
+            _ => {}
+        }
+    }
+    (vehicle, midspan)
+}
+
+/// Runs `config` with `-o` and `--summary` into `name.mcap`, `name.json`.
+fn run_with_mcap(name: &str, config: &str, extra: &[&str]) -> (PathBuf, PathBuf) {
     let dir = scratch_dir("cli_vehicle");
-    let (mcap, summary) = (dir.join("semi.mcap"), dir.join("semi.json"));
-    let _ = std::fs::remove_file(&mcap);
-    let _ = std::fs::remove_file(&summary);
-    let config = "configs/vehicles/tractor-semitrailer.toml";
-    refused(
-        &["run", config, "-o", mcap.to_str().unwrap()],
-        &["-o", "not written yet", "--summary"],
+    let (mcap, summary) = (
+        dir.join(format!("{name}.mcap")),
+        dir.join(format!("{name}.json")),
     );
-    assert!(!mcap.exists());
     let out = bridgedyn()
-        .args(["run", config, "--summary", summary.to_str().unwrap()])
+        .args(["run", config])
+        .args(extra)
+        .args([
+            "-o",
+            mcap.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(
@@ -309,9 +325,86 @@ fn a_multi_axle_run_refuses_mcap_and_writes_its_summary() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    (mcap, summary)
+}
+
+/// A multi-axle run's MCAP, read back by the independent reader: strict
+/// schemas, every message valid, each message's wheels adding up to its
+/// total force, each axle within the summary's extremes while on the deck,
+/// no sample beyond the summary's peaks, `/summary` equal to the summary
+/// file. Identical input gives identical bytes.
+#[test]
+fn a_multi_axle_mcap_is_read_back_by_an_independent_reader() {
+    let config = "configs/vehicles/tractor-semitrailer.toml";
+    let (mcap, summary) = run_with_mcap("semi", config, &[]);
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
+    let out = common::python()
+        .arg(script)
+        .arg(&mcap)
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     let written: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     assert_eq!(written["axles"].as_array().unwrap().len(), 5);
     assert_eq!(written["vehicle"]["dofs"].as_array().unwrap().len(), 8);
+    let (again, _) = run_with_mcap("semi-again", config, &[]);
+    assert_eq!(
+        std::fs::read(&mcap).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+}
+
+/// Facts the time histories must show. Before the first wheel reaches the
+/// deck the bridge is at rest and the vehicle in its static equilibrium:
+/// every deflection is 0 and every wheel carries its static load exactly.
+/// A symmetric 3-D car on the centre lane loads its left and right wheels
+/// alike, and the deck deflects alike at `±y`.
+#[test]
+fn a_multi_axle_mcap_shows_rest_before_the_deck_and_symmetry_on_the_centre() {
+    let (mcap, summary) = run_with_mcap(
+        "car-centre",
+        "configs/vehicles/full-car.toml",
+        &["--set", "vehicle.lane=0", "--set", "vehicle.start=-3"],
+    );
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let axles = written["axles"].as_array().unwrap();
+    let (vehicle, midspan) = messages(&mcap);
+    assert!(vehicle.len() > 100, "{} samples", vehicle.len());
+    let mut before = 0;
+    for (v, m) in vehicle.iter().zip(&midspan) {
+        let wheels = v["wheels"].as_array().unwrap();
+        assert_eq!(wheels.len(), 4);
+        assert_eq!(v["dofs"].as_array().unwrap().len(), 7);
+        let on_approach = wheels.iter().all(|w| number(&w["x"]) <= 0.0);
+        for pair in wheels.chunks(2) {
+            let (left, right) = (number(&pair[0]["force"]), number(&pair[1]["force"]));
+            assert!(
+                (left - right).abs() <= 1e-9 * left.abs(),
+                "t {}: {left} {right}",
+                v["t"]
+            );
+            if on_approach {
+                let axle = number(&pair[0]["axle"]) as usize;
+                let share = 0.5 * number(&axles[axle]["static_load"]);
+                assert!((left - share).abs() <= 1e-9 * share, "{left} vs {share}");
+            }
+        }
+        let points = m["points"].as_array().unwrap();
+        let w: Vec<f64> = points.iter().map(|p| number(&p["deflection"])).collect();
+        if on_approach {
+            before += 1;
+            assert!(w.iter().all(|&w| w == 0.0), "{w:?} before the deck");
+        }
+        let scale = number(&written["points"][1]["static_deflection"]["value"]).abs();
+        assert!((w[0] - w[2]).abs() <= 1e-9 * scale, "t {}: {w:?}", v["t"]);
+    }
+    assert!(before >= 10, "{before} samples before the deck");
 }
 
 #[test]

@@ -7,8 +7,11 @@ Checks the channels and their encodings; that every schema is strict (every
 property required, no other allowed: `{}` fails each one) and that every
 message validates against its channel's schema; strictly increasing log times;
 that the peaks in the messages do not exceed the summary's (the summary's are
-refined between samples, and the peak samples are recorded, so they are
-equal); and that `/summary` equals the summary file. Exits non-zero on failure.
+refined between samples; the paper's crossing also records its peak samples,
+so there they are equal); that each message's wheels add up to its total
+force, and each axle's stays within its summary extremes while on the deck;
+that every message carries one value per DOF the summary names; and that
+`/summary` equals the summary file. Exits non-zero on failure.
 """
 import json
 import sys
@@ -52,9 +55,42 @@ def largest(values):
     return max(present) if present else None
 
 
+def force_extremes(summary):
+    """(max, min) of the total force, in either summary's form."""
+    force = summary["interaction_force"]
+    if isinstance(force, list):
+        return force[0]["value"], force[1]["value"]
+    return force["max"], force["min"]
+
+
+def check_wheels(data, summary):
+    """The wheels add up to the total; each axle on the deck stays within
+    its extremes; one value per DOF."""
+    weight = summary["vehicle"]["weight"]
+    total = sum(w["force"] for w in data["wheels"])
+    if abs(total / weight - data["interaction_force"]) > 1e-12 * max(1.0, abs(total / weight)):
+        fail(f"/vehicle at t = {data['t']}: wheels add to {total / weight}, "
+             f"interaction_force {data['interaction_force']}")
+    if len(data["dofs"]) != len(summary["vehicle"]["dofs"]):
+        fail(f"/vehicle: {len(data['dofs'])} DOF values, summary names {summary['vehicle']['dofs']}")
+    for j, axle in enumerate(summary["axles"]):
+        wheels = [w for w in data["wheels"] if w["axle"] == j]
+        if not wheels:
+            fail(f"/vehicle at t = {data['t']}: no wheel of axle {j}")
+        if all(0.0 < w["x"] < 1.0 for w in wheels):
+            ratio = sum(w["force"] for w in wheels) / axle["static_load"]
+            slack = 1e-12 * max(1.0, abs(ratio))
+            if ratio > axle["force_max"] + slack or ratio < axle["force_min"] - slack:
+                fail(f"axle {j} at t = {data['t']}: force ratio {ratio} outside "
+                     f"[{axle['force_min']}, {axle['force_max']}]")
+
+
 def main(mcap_path, summary_path):
     with open(summary_path) as f:
         summary = json.load(f)
+    # The paper's crossing records its peaks' samples: its extremes are met
+    # exactly. A multi-axle crossing's are refined between its samples.
+    exact = not isinstance(summary["interaction_force"], list)
     with open(mcap_path, "rb") as f:
         reader = make_reader(f)
         validators = strict_validators(reader.get_summary())
@@ -78,20 +114,26 @@ def main(mcap_path, summary_path):
                 fail(f"{topic}: log time {message.log_time} is not t = {data['t']}")
             if topic == "/vehicle":
                 force.append(data["interaction_force"])
+                check_wheels(data, summary)
             elif topic == "/midspan":
                 for k, point in enumerate(data["points"]):
                     afd.setdefault(k, []).append(point["afd"])
                     afm.setdefault(k, []).append(point["afm"])
         if published != [summary]:
             fail("/summary does not equal the summary file")
-        if max(force) != summary["interaction_force"]["max"]:
-            fail(f"max R/(Mg) {max(force)} != summary {summary['interaction_force']['max']}")
-        if min(force) != summary["interaction_force"]["min"]:
-            fail(f"min R/(Mg) {min(force)} != summary {summary['interaction_force']['min']}")
+        top, bottom = force_extremes(summary)
+        met = (max(force) == top and min(force) == bottom) if exact else (
+            max(force) <= top and min(force) >= bottom)
+        if not met:
+            fail(f"R/(Mg) in [{min(force)}, {max(force)}], summary [{bottom}, {top}]")
         for k, point in enumerate(summary["points"]):
             got = (largest(afd[k]), largest(afm[k]))
-            if got != (point["afd_max"], point["afm_max"]):
-                fail(f"point {k}: AFD, AFM {got} != summary {point['afd_max']}, {point['afm_max']}")
+            want = (point["afd_max"], point["afm_max"])
+            if exact and got != want:
+                fail(f"point {k}: AFD, AFM {got} != summary {want}")
+            for name, g, w in zip(("AFD", "AFM"), got, want):
+                if (g is None) != (w is None) or (g is not None and g > w):
+                    fail(f"point {k}: {name} {g} in the samples, summary {w}")
         names = [m.name for m in reader.iter_metadata()]
         if "bridgedyn" not in names:
             fail(f"metadata records {names}")

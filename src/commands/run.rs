@@ -5,7 +5,7 @@ use crate::cli::RunArgs;
 use crate::config::{self, Integration, Scenario, display_number};
 use crate::crossing::{Crossing, RunOptions, RunResult, SprungMass};
 use crate::output::Transaction;
-use crate::output::mcap::{McapContext, write_mcap};
+use crate::output::mcap::{McapContext, summary_schema, write_mcap};
 use crate::summary::Summary;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -57,9 +57,10 @@ pub fn write_run_mcap<W: std::io::Write + std::io::Seek>(
     let context = McapContext {
         resolved_config: &scenario.resolved,
         summary: &outcome.summary,
+        summary_schema: summary_schema(),
         metadata: run_metadata(scenario, outcome),
     };
-    write_mcap(w, &outcome.result, &context)
+    write_mcap(w, &outcome.result, scenario.load.lane, &context)
 }
 
 /// Runs `bridgedyn run`.

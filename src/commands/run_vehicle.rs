@@ -1,25 +1,34 @@
 //! `bridgedyn run` on a multi-axle `[vehicle]`: the coupled crossing of
-//! `crate::coupled`, its summary as JSON or a table.
+//! `crate::coupled`, its summary as JSON or a table, its time histories as
+//! MCAP.
 
 use crate::Error;
 use crate::cli::RunArgs;
-use crate::config::{BridgeModel, Integration, Scenario, VehicleConfig};
-use crate::coupled::{VehicleCrossing, VehicleInfo, VehicleSummary};
+use crate::config::{BridgeModel, Scenario, VehicleConfig};
+use crate::coupled::{VehicleCrossing, VehicleInfo, VehicleSample, VehicleSummary};
 use crate::output::Transaction;
+use crate::output::mcap::{
+    Frame, McapContext, MidspanMessage, PointMessage, VehicleMessage, WheelMessage,
+    vehicle_summary_schema, write_frames,
+};
+use std::collections::BTreeMap;
 use std::io::Write;
 
 /// The summary of the crossing of `config` on `scenario`'s bridge; exit 3
 /// when an estimate exceeds `solver.max_error`.
 pub fn compute(scenario: &Scenario, config: &VehicleConfig) -> Result<VehicleSummary, Error> {
-    let Integration::PaperFixed { step } = scenario.solver.integration else {
-        return Err(Error::Usage(
-            "solver.tolerance: a multi-axle crossing is integrated by RKN4 at solver.step (its \
-             error estimated against a run at half the step); give solver.step instead"
-                .into(),
-        ));
-    };
-    let crossing = VehicleCrossing::new(scenario, config, step)?;
-    let run = crossing.run()?;
+    Ok(compute_recorded(scenario, config, None)?.0)
+}
+
+/// As [`compute`], with at most `record` samples of the run's time
+/// histories.
+pub fn compute_recorded(
+    scenario: &Scenario,
+    config: &VehicleConfig,
+    record: Option<usize>,
+) -> Result<(VehicleSummary, Vec<VehicleSample>), Error> {
+    let crossing = VehicleCrossing::new(scenario, config, scenario.solver.integration)?;
+    let run = crossing.run(record)?;
     let report = super::vehicle::VehicleReport::new(config)?;
     let info = VehicleInfo {
         preset: config.preset.clone(),
@@ -40,7 +49,7 @@ pub fn compute(scenario: &Scenario, config: &VehicleConfig) -> Result<VehicleSum
         scenario.solver.max_error,
     );
     summary.check(&crossing)?;
-    Ok(summary)
+    Ok((summary, run.samples))
 }
 
 /// The warnings a run prints on stderr: null factors and lost contact.
@@ -63,26 +72,28 @@ pub fn run(
     config: &VehicleConfig,
     out: &mut impl Write,
 ) -> Result<(), Error> {
-    if args.output.is_some() {
-        return Err(Error::Usage(
-            "-o: the MCAP time histories of a multi-axle crossing are not written yet; use \
-             --summary or --json for its peaks"
-                .into(),
-        ));
-    }
     let mut outputs = Transaction::new([&args.config.config]);
+    let mut mcap = args
+        .output
+        .as_deref()
+        .map(|path| outputs.add("-o", path))
+        .transpose()?;
     let mut summary_file = args
         .summary
         .as_deref()
         .map(|path| outputs.add("--summary", path))
         .transpose()?;
-    let summary = compute(scenario, config)?;
+    let record = args.output.is_some().then_some(scenario.output.max_samples);
+    let (summary, samples) = compute_recorded(scenario, config, record)?;
     warn(&summary);
     let text = serde_json::to_string_pretty(&summary).expect("the summary serialises");
+    if let Some(file) = &mut mcap {
+        file.write_with(|w| write_mcap(w, scenario, &summary, &samples))?;
+    }
     if let Some(file) = &mut summary_file {
         file.write_with(|w| writeln!(w, "{text}"))?;
     }
-    outputs.commit(summary_file)?;
+    outputs.commit(mcap.into_iter().chain(summary_file))?;
     let write_error = |source| Error::Output {
         what: "standard output".into(),
         source,
@@ -95,19 +106,114 @@ pub fn run(
     }
 }
 
+/// The time histories of a multi-axle crossing as MCAP, with its summary.
+fn write_mcap<W: Write + std::io::Seek>(
+    w: W,
+    scenario: &Scenario,
+    summary: &VehicleSummary,
+    samples: &[VehicleSample],
+) -> std::io::Result<()> {
+    let frames = samples.iter().map(|s| frame(s, summary));
+    let context = McapContext {
+        resolved_config: &scenario.resolved,
+        summary,
+        summary_schema: vehicle_summary_schema(),
+        metadata: metadata(scenario, summary),
+    };
+    write_frames(w, frames, &context)
+}
+
+/// One sample's messages.
+fn frame(s: &VehicleSample, summary: &VehicleSummary) -> Frame {
+    let wheels = s
+        .wheels
+        .iter()
+        .map(|w| WheelMessage {
+            axle: w.axle,
+            x: w.x,
+            y: w.y,
+            force: w.force,
+        })
+        .collect();
+    let vehicle = VehicleMessage {
+        t: s.t,
+        x: s.x,
+        z: s.dofs[0],
+        z_ddot: s.dof_accelerations[0],
+        interaction_force: s.interaction_force,
+        wheels,
+        dofs: s.dofs.clone(),
+    };
+    let factor = |value: f64, reference: Option<f64>| reference.map(|_| value);
+    let points = s
+        .points
+        .iter()
+        .zip(&summary.points)
+        .map(|(p, point)| {
+            let (sd, sm) = (point.static_deflection.value, point.static_moment.value);
+            PointMessage {
+                y: point.y,
+                afd: factor(p.deflection / sd, point.afd_max),
+                afm: factor(p.moment / sm, point.afm_max),
+                deflection: p.deflection,
+                moment: p.moment,
+                deflection_modal: p.deflection_modal,
+                static_deflection: sd,
+                static_moment: sm,
+            }
+        })
+        .collect();
+    Frame {
+        vehicle,
+        midspan: MidspanMessage {
+            t: s.t,
+            x: s.x,
+            points,
+        },
+        phi: s.phi.clone(),
+    }
+}
+
+fn metadata(scenario: &Scenario, s: &VehicleSummary) -> BTreeMap<String, String> {
+    let mut m = BTreeMap::new();
+    m.insert("model".into(), s.model.into());
+    m.insert("modes".into(), s.modes.to_string());
+    let integrator = match (s.step, s.tolerance) {
+        (Some(step), _) => format!("{}, step {step:e} s", s.integrator),
+        (None, Some(tolerance)) => format!("{}, tolerance {tolerance:e}", s.integrator),
+        (None, None) => s.integrator.to_string(),
+    };
+    m.insert("integrator".into(), integrator);
+    if let Some(title) = &scenario.title {
+        m.insert("title".into(), title.clone());
+    }
+    let vehicle = s.vehicle.preset.as_deref().unwrap_or("as given");
+    m.insert(
+        "vehicle".into(),
+        format!(
+            "{vehicle}: {} DOF ({}), weight {:e} N",
+            s.vehicle.dofs.len(),
+            s.vehicle.dofs.join(", "),
+            s.vehicle.weight
+        ),
+    );
+    if let Some(x) = s.x_at_contact_lost {
+        m.insert("contact_lost_at".into(), x.to_string());
+    }
+    m
+}
+
 fn write_table(s: &VehicleSummary, origin: &str, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(out, "# {}", s.title.as_deref().unwrap_or(origin))?;
     let name = s.vehicle.preset.as_deref().unwrap_or("as given");
     writeln!(
         out,
-        "# {} model, {} modes; vehicle {name}: {} DOF, weight {:.4e} N; RKN4 step {:.3e} s ({} steps, checked against {} at half the step)",
+        "# {} model, {} modes; vehicle {name}: {} DOF, weight {:.4e} N; {}",
         s.model,
         s.modes,
         s.vehicle.dofs.len(),
         s.vehicle.weight,
-        s.step,
-        s.steps.0,
-        s.steps.1
+        integration(s)
     )?;
     writeln!(
         out,
@@ -185,6 +291,22 @@ fn write_table(s: &VehicleSummary, origin: &str, out: &mut impl Write) -> std::i
         out,
         "# W: deflection (m), Mx: moment per unit width (N m/m); static: the quasi-static crossing's extreme"
     )
+}
+
+/// The integrator in words.
+fn integration(s: &VehicleSummary) -> String {
+    let (run, companion) = s.steps;
+    match (s.step, s.tolerance) {
+        (Some(step), _) => format!(
+            "{} step {step:.3e} s ({run} steps, checked against {companion} at half the step)",
+            s.integrator
+        ),
+        (_, tolerance) => format!(
+            "{} at tolerance {:e} ({run} steps, checked against {companion} at a sixteenth of it)",
+            s.integrator,
+            tolerance.unwrap_or(f64::NAN)
+        ),
+    }
 }
 
 /// Where the factor's chosen extreme is.

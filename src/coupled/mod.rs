@@ -21,6 +21,7 @@
 
 mod integrate;
 mod peaks;
+mod record;
 mod run;
 mod statics;
 mod summary;
@@ -28,7 +29,8 @@ mod system;
 
 pub use integrate::{CrossingEnd, integrate_crossing};
 pub use peaks::{Maxima, Maximum};
-pub use run::{Layout, VehicleCrossing, VehiclePeaks, VehicleRun};
+pub use record::{PointValues, VehicleRecorder, VehicleSample, WheelSample};
+pub use run::{Layout, Pass, VehicleCrossing, VehicleMethod, VehiclePeaks, VehicleRun};
 pub use statics::{LaneStatics, StaticExtreme};
 pub use summary::{AxleSummary, Extreme, PointSummary, VehicleInfo, VehicleSummary};
 

@@ -22,12 +22,14 @@
 //! unit.
 
 use super::peaks::{Maxima, Maximum};
+use super::record::{Instant, VehicleRecorder, VehicleSample};
 use super::statics::{LaneStatics, StaticExtreme};
 use super::{MultiAxleSystem, integrate_crossing};
 use crate::Error;
 use crate::bridge::ModalBasis;
-use crate::config::{Scenario, VehicleConfig, VehicleSpeed};
-use rkn::{DampedSecondOrderSystem, Flow, Step, StepControl, tableau::RKN4};
+use crate::config::{Integration, Scenario, VehicleConfig, VehicleSpeed};
+use rkn::tableau::{DEP_RKN64, DOPRI54, RKN4};
+use rkn::{DampedSecondOrderSystem, Flow, Observer, Step, StepControl};
 use std::f64::consts::PI;
 
 /// The finest relative error the step-halving comparison claims: where the
@@ -44,6 +46,54 @@ const SAFETY: f64 = 3.0;
 const SAMPLE_SPACING: f64 = 0.05;
 /// Front-axle positions sampled for a static extreme.
 const STATIC_SAMPLES: usize = 4000;
+/// The adaptive pair's largest step, in shortest periods (as the paper's
+/// crossing, [`crate::crossing::schedule`]).
+const ADAPTIVE_MAX_STEP: f64 = 0.5;
+/// The adaptive companion's tolerance, this many times tighter than the
+/// run's: the pairs' errors follow their tolerance, so the companion's is
+/// about a sixteenth of the run's, as RKN4's at half the step.
+const COMPANION_TIGHTER: f64 = 16.0;
+
+/// How a multi-axle crossing is integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VehicleMethod {
+    /// RKN4 at a fixed step `h`, s; the companion at `h/2`.
+    Fixed {
+        /// `solver.step` times the shortest period.
+        step: f64,
+    },
+    /// An embedded pair under error control: RKN6(4)6FM when nothing is
+    /// damped, else Dormand-Prince 5(4) in Nyström form; the companion at a
+    /// tolerance [`COMPANION_TIGHTER`] times tighter and half the step cap.
+    Adaptive {
+        /// `solver.tolerance`.
+        rtol: f64,
+        /// `rtol` times the largest static deflection, m.
+        atol: f64,
+        /// The largest step, s.
+        max_step: f64,
+    },
+}
+
+impl VehicleMethod {
+    /// The integrator's name, for reports.
+    pub fn integrator(&self, damped: bool) -> &'static str {
+        match self {
+            Self::Fixed { .. } => RKN4.name,
+            Self::Adaptive { .. } if damped => DOPRI54.name,
+            Self::Adaptive { .. } => DEP_RKN64.name,
+        }
+    }
+}
+
+/// One integration of the crossing: how it steps and how densely it samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pass {
+    /// The step control.
+    pub control: StepControl,
+    /// The longest spacing of the samples, s.
+    pub spacing: f64,
+}
 
 /// A multi-axle crossing, ready to run.
 pub struct VehicleCrossing {
@@ -69,8 +119,8 @@ pub struct VehicleCrossing {
     pub axle_loads: Vec<f64>,
     /// The axles' positions behind the front axle, m.
     pub axle_positions: Vec<f64>,
-    /// The RKN4 step.
-    pub step: f64,
+    /// How it is integrated.
+    pub method: VehicleMethod,
     /// The shortest period of the bridge's modes and the vehicle's.
     pub shortest_period: f64,
 }
@@ -84,6 +134,8 @@ pub struct VehiclePeaks {
     pub steps: usize,
     /// The first time the total linear contact force of a wheel went below 0.
     pub contact_lost: Option<f64>,
+    /// The recorded time histories (empty unless asked for).
+    pub samples: Vec<VehicleSample>,
 }
 
 /// The order of the followed quantities: the total force `max, −min`;
@@ -129,11 +181,12 @@ impl Layout {
 }
 
 impl VehicleCrossing {
-    /// Sets up the crossing of `scenario`'s `[vehicle]`.
+    /// Sets up the crossing of `scenario`'s `[vehicle]`, integrated as
+    /// `integration` says.
     pub fn new(
         scenario: &Scenario,
         config: &VehicleConfig,
-        step_fraction: f64,
+        integration: Integration,
     ) -> Result<Self, Error> {
         let basis = ModalBasis::build(scenario)?;
         let speed =
@@ -157,18 +210,16 @@ impl VehicleCrossing {
         let vehicle = vehicle::Vehicle::new(&config.description, config.g)
             .map_err(|e| Error::Config(crate::config::ConfigError::Vehicle(e)))?;
         let shortest = shortest_period(&system, &vehicle);
-        let step = step_fraction * shortest;
-        let product = step * 2.0 * PI / shortest;
-        if product > 1.0 {
-            return Err(Error::StepTooLong {
-                step: crate::config::display_number(step_fraction),
-                seconds: step,
-                frequency: 2.0 * PI / shortest,
-                product,
-                largest: crate::crossing::schedule::round_down(1.0 / (2.0 * PI)),
-            });
-        }
-        check_cost(&system, step)?;
+        let method = match integration {
+            Integration::PaperFixed { step } => fixed_method(step, shortest)?,
+            // The absolute tolerance is set once the static deflections are known.
+            Integration::Adaptive { tolerance } => VehicleMethod::Adaptive {
+                rtol: tolerance,
+                atol: 0.0,
+                max_step: ADAPTIVE_MAX_STEP * shortest,
+            },
+        };
+        check_cost(&system, &method)?;
         // The vehicle's centre line as a reference point, so that a lone
         // point far from the lanes is judged against the response under them.
         let mut on_centre = scenario.clone();
@@ -190,7 +241,7 @@ impl VehicleCrossing {
                 .iter()
                 .map(|a| a.position)
                 .collect(),
-            step,
+            method,
             shortest_period: shortest,
         };
         crossing.references = crossing.static_references(&crossing.statics, crossing.points.len());
@@ -200,7 +251,74 @@ impl VehicleCrossing {
             all.map(|r| pick(r).abs()).fold(f64::MIN_POSITIVE, f64::max)
         };
         crossing.largest_statics = (largest(&|r| r.0.value), largest(&|r| r.1.value));
+        if let VehicleMethod::Adaptive { rtol, atol, .. } = &mut crossing.method {
+            *atol = *rtol * crossing.largest_statics.0;
+        }
         Ok(crossing)
+    }
+
+    /// The run whose peaks are reported, and its more accurate companion.
+    pub fn passes(&self) -> (Pass, Pass) {
+        let spacing = SAMPLE_SPACING * self.shortest_period;
+        // The companion samples twice as densely as the run, so that the
+        // difference between the two also measures the sampling's error.
+        let pass = |control| Pass { control, spacing };
+        match self.method {
+            VehicleMethod::Fixed { step } => (
+                pass(StepControl::Fixed { step }),
+                Pass {
+                    control: StepControl::Fixed { step: 0.5 * step },
+                    spacing: 0.5 * spacing,
+                },
+            ),
+            VehicleMethod::Adaptive {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let adaptive = |tighter: f64, cap: f64| StepControl::Adaptive {
+                    rtol: rtol / tighter,
+                    atol: atol / tighter,
+                    initial_step: None,
+                    max_step: cap,
+                };
+                (
+                    pass(adaptive(1.0, max_step)),
+                    Pass {
+                        control: adaptive(COMPANION_TIGHTER, 0.5 * max_step),
+                        spacing: 0.5 * spacing,
+                    },
+                )
+            }
+        }
+    }
+
+    /// `Σ Φ_j Y_j(y_i) sin(k_j a/2)` at point `i`.
+    pub fn modal_deflection(&self, i: usize, phi: &[f64]) -> f64 {
+        self.deflection_inertia[i]
+            .iter()
+            .zip(&self.system.p2)
+            .zip(phi)
+            .map(|((shape, p2), phi)| shape * p2 * phi)
+            .sum()
+    }
+
+    /// Integrates the crossing with `control`, the tableau chosen by it and
+    /// by whether anything is damped.
+    fn integrate(
+        &self,
+        control: StepControl,
+        observer: &mut impl Observer,
+    ) -> Result<super::CrossingEnd, rkn::RknError> {
+        match control {
+            StepControl::Fixed { .. } => integrate_crossing(&self.system, &RKN4, control, observer),
+            StepControl::Adaptive { .. } if self.system.is_damped() => {
+                integrate_crossing(&self.system, &DOPRI54, control, observer)
+            }
+            StepControl::Adaptive { .. } => {
+                integrate_crossing(&self.system, &DEP_RKN64, control, observer)
+            }
+        }
     }
 
     /// The followed quantities' layout.
@@ -233,11 +351,13 @@ impl VehicleCrossing {
             .collect()
     }
 
-    /// Integrates the crossing at `step` and follows every quantity.
-    pub fn peaks(&self, step: f64) -> Result<VehiclePeaks, Error> {
+    /// Integrates the crossing as `pass` says and follows every quantity,
+    /// recording at most `record` samples of it.
+    pub fn peaks(&self, pass: Pass, record: Option<usize>) -> Result<VehiclePeaks, Error> {
         let layout = self.layout();
         let mut maxima = Maxima::new(layout.count());
-        let mut sampler = Sampler::new(self);
+        let mut sampler = Sampler::new(self, pass.spacing);
+        sampler.recorder = record.map(|cap| VehicleRecorder::new(self.system.end_time(), cap));
         let mut contact_lost = None;
         let mut boundaries: Vec<f64> = self.system.segments().iter().map(|s| s.0).collect();
         boundaries.push(self.system.end_time());
@@ -246,20 +366,19 @@ impl VehicleCrossing {
             kinks: self.kink_times(),
         };
         let mut observer = |s: &Step<'_>| {
-            sampler.observe_step(self, step, s, &marks, &mut maxima, &mut contact_lost);
+            sampler.observe_step(self, s, &marks, &mut maxima, &mut contact_lost);
             Flow::Continue
         };
-        let end = integrate_crossing(
-            &self.system,
-            &RKN4,
-            StepControl::Fixed { step },
-            &mut observer,
-        )
-        .map_err(Error::Integration)?;
+        let end = self
+            .integrate(pass.control, &mut observer)
+            .map_err(Error::Integration)?;
         Ok(VehiclePeaks {
             maxima: maxima.finish(),
             steps: end.accepted,
             contact_lost,
+            samples: sampler
+                .recorder
+                .map_or_else(Vec::new, VehicleRecorder::finish),
         })
     }
 
@@ -336,6 +455,9 @@ impl VehicleCrossing {
 
 /// Scratch for sampling the steps.
 struct Sampler {
+    /// The longest spacing of the samples, s.
+    spacing: f64,
+    recorder: Option<VehicleRecorder>,
     q: Vec<f64>,
     v: Vec<f64>,
     acc: Vec<f64>,
@@ -348,10 +470,12 @@ struct Sampler {
 }
 
 impl Sampler {
-    fn new(crossing: &VehicleCrossing) -> Self {
+    fn new(crossing: &VehicleCrossing, spacing: f64) -> Self {
         let n = crossing.system.dimension();
         let wheels = crossing.system.wheels.len();
         Self {
+            spacing,
+            recorder: None,
             q: vec![0.0; n],
             v: vec![0.0; n],
             acc: vec![0.0; n],
@@ -366,17 +490,13 @@ impl Sampler {
     fn observe_step(
         &mut self,
         crossing: &VehicleCrossing,
-        h_nominal: f64,
         step: &Step<'_>,
         marks: &Marks,
         maxima: &mut Maxima,
         contact_lost: &mut Option<f64>,
     ) {
         let h = step.t1 - step.t0;
-        // The companion samples twice as densely as the run, so that the
-        // difference between the two also measures the sampling's error.
-        let spacing = SAMPLE_SPACING * crossing.shortest_period * (h_nominal / crossing.step);
-        let samples = (h / spacing).ceil().max(1.0) as usize;
+        let samples = (h / self.spacing).ceil().max(1.0) as usize;
         let mut on = std::mem::take(&mut self.on);
         crossing
             .system
@@ -419,6 +539,7 @@ impl Sampler {
             if contact_lost.is_none() && self.forces.iter().any(|&f| f < 0.0) {
                 *contact_lost = Some(t);
             }
+            self.record(crossing, step, t);
             let at_boundary = marks.boundaries.contains(&t);
             maxima.observe(
                 t,
@@ -429,6 +550,27 @@ impl Sampler {
         }
         self.on = on;
         self.times = times;
+    }
+}
+
+impl Sampler {
+    /// Offers the instant `t` just computed to the recorder, if any: the
+    /// step's end, or the start of the first.
+    fn record(&mut self, crossing: &VehicleCrossing, step: &Step<'_>, t: f64) {
+        let Some(recorder) = &mut self.recorder else {
+            return;
+        };
+        if t == step.t1 || (t == step.t0 && recorder.is_empty()) {
+            let now = Instant {
+                t,
+                q: &self.q,
+                acc: &self.acc,
+                forces: &self.forces,
+                positions: &self.positions,
+                values: &self.values,
+            };
+            recorder.offer(crossing, &now);
+        }
     }
 }
 
@@ -461,10 +603,32 @@ fn point_inertia(basis: &ModalBasis, system: &MultiAxleSystem) -> (Vec<Vec<f64>>
     )
 }
 
+/// RKN4 at `fraction` of the `shortest` period; refused (exit 3) when the
+/// step times the highest frequency exceeds 1.
+fn fixed_method(fraction: f64, shortest: f64) -> Result<VehicleMethod, Error> {
+    let step = fraction * shortest;
+    let product = step * 2.0 * PI / shortest;
+    if product > 1.0 {
+        return Err(Error::StepTooLong {
+            step: crate::config::display_number(fraction),
+            seconds: step,
+            frequency: 2.0 * PI / shortest,
+            product,
+            largest: crate::crossing::schedule::round_down(1.0 / (2.0 * PI)),
+        });
+    }
+    Ok(VehicleMethod::Fixed { step })
+}
+
 /// Refuses a crossing that never reaches the deck, or whose run and
 /// companion would exceed [`crate::crossing::schedule::MAX_STEPS`] steps or
-/// [`crate::crossing::schedule::MAX_WORK`] step-coordinates.
-fn check_cost(system: &MultiAxleSystem, step: f64) -> Result<(), Error> {
+/// [`crate::crossing::schedule::MAX_WORK`] step-coordinates (for the
+/// adaptive pair, at its largest step: its fewest).
+fn check_cost(system: &MultiAxleSystem, method: &VehicleMethod) -> Result<(), Error> {
+    let step = match *method {
+        VehicleMethod::Fixed { step } => step,
+        VehicleMethod::Adaptive { max_step, .. } => max_step,
+    };
     use crate::crossing::schedule::{MAX_STEPS, MAX_WORK};
     let end = system.end_time();
     if end.is_nan() || end <= 0.0 || system.start >= system.span {
@@ -517,13 +681,17 @@ pub struct VehicleRun {
     pub steps: (usize, usize),
     /// When a wheel's linear contact force first went below zero.
     pub contact_lost: Option<f64>,
+    /// The run's recorded time histories.
+    pub samples: Vec<VehicleSample>,
 }
 
 impl VehicleCrossing {
-    /// Runs the crossing at `h`, and at `h/2` to estimate every peak's error.
-    pub fn run(&self) -> Result<VehicleRun, Error> {
-        let coarse = self.peaks(self.step)?;
-        let fine = self.peaks(0.5 * self.step)?;
+    /// Runs the crossing, recording at most `record` samples of it, and its
+    /// companion to estimate every peak's error.
+    pub fn run(&self, record: Option<usize>) -> Result<VehicleRun, Error> {
+        let (run, companion) = self.passes();
+        let coarse = self.peaks(run, record)?;
+        let fine = self.peaks(companion, None)?;
         let units = self.units();
         let statics = self.statics_errors(&coarse.maxima);
         let errors = coarse
@@ -548,6 +716,7 @@ impl VehicleCrossing {
             units,
             steps: (coarse.steps, fine.steps),
             contact_lost: coarse.contact_lost,
+            samples: coarse.samples,
         })
     }
 

@@ -6,7 +6,7 @@
 //! them.
 
 use super::peaks::Maximum;
-use super::run::{VehicleCrossing, VehicleRun};
+use super::run::{VehicleCrossing, VehicleMethod, VehicleRun};
 use crate::Error;
 use crate::crossing::NEGLIGIBLE_STATIC;
 use crate::summary::{ForceSummary, PointSummary as SweepPoint, Summary};
@@ -93,9 +93,14 @@ pub struct VehicleSummary {
     pub model: &'static str,
     /// Retained modes.
     pub modes: usize,
-    /// The run's step, s.
-    pub step: f64,
-    /// Accepted steps of the run and of its companion at half the step.
+    /// The integrator: `RKN4` at a fixed step, or the adaptive pair.
+    pub integrator: &'static str,
+    /// The run's fixed step, s; null for the adaptive pair.
+    pub step: Option<f64>,
+    /// `solver.tolerance` of the adaptive pair; null at a fixed step.
+    pub tolerance: Option<f64>,
+    /// Accepted steps of the run and of its companion (at half the step,
+    /// or a sixteenth of the tolerance).
     pub steps: (usize, usize),
     /// The vehicle.
     pub vehicle: VehicleInfo,
@@ -179,7 +184,15 @@ impl VehicleSummary {
             title,
             model,
             modes: system.modes(),
-            step: crossing.step,
+            integrator: crossing.method.integrator(system.is_damped()),
+            step: match crossing.method {
+                VehicleMethod::Fixed { step } => Some(step),
+                VehicleMethod::Adaptive { .. } => None,
+            },
+            tolerance: match crossing.method {
+                VehicleMethod::Fixed { .. } => None,
+                VehicleMethod::Adaptive { rtol, .. } => Some(rtol),
+            },
             steps: run.steps,
             vehicle,
             interaction_force: [extreme(0, false), extreme(1, true)],
@@ -202,10 +215,16 @@ impl VehicleSummary {
             what: self.worst.clone(),
             estimate: self.error_estimate,
             bound: self.error_bound,
-            advice: format!(
-                "lower solver.step (the run's step is {:.3e} s), e.g. to half its value",
-                crossing.step
-            ),
+            advice: match crossing.method {
+                VehicleMethod::Fixed { step } => format!(
+                    "lower solver.step (the run's step is {step:.3e} s), e.g. to half its value"
+                ),
+                VehicleMethod::Adaptive { rtol, .. } => format!(
+                    "lower solver.tolerance (now {}), e.g. to {}",
+                    crate::config::display_number(rtol),
+                    crate::config::display_number(rtol / 10.0)
+                ),
+            },
         })
     }
 

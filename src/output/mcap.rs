@@ -50,17 +50,46 @@ fn array(items: Value, description: &str) -> Value {
 
 /// The schema of `/vehicle`.
 pub fn vehicle_schema() -> Value {
+    let wheel = object(
+        None,
+        vec![
+            (
+                "axle",
+                json!({"type": "integer", "minimum": 0, "description": "its axle, front first"}),
+            ),
+            (
+                "x",
+                number("the wheel's position / span; below 0 on the approach"),
+            ),
+            ("y", number("its lane, y/b")),
+            (
+                "force",
+                number("its contact force, compression positive, in the config's force units"),
+            ),
+        ],
+    );
     object(
         Some("bridgedyn.Vehicle"),
         vec![
             ("t", number("time")),
-            ("x", number("load position / span")),
+            ("x", number("the front axle's position / span")),
             (
                 "z",
-                number("sprung-mass displacement from equilibrium, positive down"),
+                number("the first DOF (the front body's bounce) from equilibrium, positive down"),
             ),
-            ("z_ddot", number("sprung-mass acceleration")),
-            ("interaction_force", number("R/(Mg)")),
+            ("z_ddot", number("its acceleration")),
+            (
+                "interaction_force",
+                number("the total contact force over the weight, R/(Mg)"),
+            ),
+            ("wheels", array(wheel, "each wheel, front axle first")),
+            (
+                "dofs",
+                array(
+                    json!({"type": "number"}),
+                    "every DOF from equilibrium, positive down, named as the summary's vehicle.dofs",
+                ),
+            ),
         ],
     )
 }
@@ -217,6 +246,105 @@ pub fn summary_schema() -> Value {
     )
 }
 
+/// The schema of a multi-axle crossing's summary, as `--summary` writes it
+/// ([`crate::coupled::VehicleSummary`]).
+pub fn vehicle_summary_schema() -> Value {
+    let extreme = |what: &str| {
+        object(
+            None,
+            vec![
+                ("value", number(what)),
+                ("x", number("the front axle's position / span there")),
+                ("error", number("its estimated error")),
+            ],
+        )
+    };
+    let mut point = vec![("y", number("y/b"))];
+    for (key, meaning) in [
+        (
+            "afd_max",
+            "largest AFD; null where the static extreme is negligible",
+        ),
+        ("afm_max", "largest AFM; null likewise"),
+        ("afd_max_error", "estimated error of afd_max"),
+        ("afm_max_error", "estimated error of afm_max"),
+    ] {
+        point.push((key, nullable(meaning)));
+    }
+    for (key, meaning) in [
+        ("deflection_max", "largest dynamic deflection"),
+        ("deflection_min", "smallest dynamic deflection"),
+        ("moment_max", "largest dynamic moment"),
+        ("moment_min", "smallest dynamic moment"),
+        (
+            "static_deflection",
+            "the quasi-static crossing's signed extreme deflection",
+        ),
+        (
+            "static_moment",
+            "the quasi-static crossing's signed extreme moment",
+        ),
+    ] {
+        point.push((key, extreme(meaning)));
+    }
+    let count = json!({"type": "integer", "minimum": 0});
+    object(
+        Some("bridgedyn.VehicleSummary"),
+        vec![
+            (
+                "title",
+                json!({"type": ["string", "null"], "description": "the config's title"}),
+            ),
+            (
+                "model",
+                json!({"type": "string", "enum": ["plate", "beam"]}),
+            ),
+            ("modes", json!({"type": "integer", "minimum": 1})),
+            (
+                "integrator",
+                json!({"type": "string", "description": "RKN4 at a fixed step, or the adaptive pair"}),
+            ),
+            (
+                "step",
+                nullable("the fixed step, s; null for the adaptive pair"),
+            ),
+            (
+                "tolerance",
+                nullable("solver.tolerance of the adaptive pair; null at a fixed step"),
+            ),
+            (
+                "steps",
+                json!({"type": "array", "items": count, "minItems": 2, "maxItems": 2,
+                       "description": "accepted steps of the run and of its companion"}),
+            ),
+            ("vehicle", summary_vehicle_schema()),
+            (
+                "interaction_force",
+                json!({"type": "array", "items": extreme("the total contact force over the weight"),
+                       "minItems": 2, "maxItems": 2, "description": "[largest, smallest]"}),
+            ),
+            ("axles", array(axle_schema(), "each axle, front first")),
+            (
+                "points",
+                array(object(None, point), "one entry per output point"),
+            ),
+            (
+                "contact_lost",
+                json!({"type": "boolean", "description": "a wheel's linear contact force went below 0"}),
+            ),
+            (
+                "x_at_contact_lost",
+                nullable("the front axle's position / span where first"),
+            ),
+            (
+                "error_estimate",
+                number("largest relative error estimate of any peak"),
+            ),
+            ("error_bound", number("solver.max_error")),
+        ],
+    )
+}
+
 /// One axle of the summary: forces over its static load, on the deck.
 fn axle_schema() -> Value {
     object(
@@ -262,32 +390,68 @@ fn summary_vehicle_schema() -> Value {
     )
 }
 
-#[derive(Serialize)]
-struct VehicleMessage {
-    t: f64,
-    x: f64,
-    z: f64,
-    z_ddot: f64,
-    interaction_force: f64,
+/// One wheel of a `/vehicle` message.
+#[derive(Debug, Clone, Serialize)]
+pub struct WheelMessage {
+    /// Its axle, front first.
+    pub axle: usize,
+    /// Its position over the span.
+    pub x: f64,
+    /// Its lane, `y/b`.
+    pub y: f64,
+    /// Its contact force.
+    pub force: f64,
 }
 
-#[derive(Serialize)]
-struct PointMessage {
-    y: f64,
-    afd: Option<f64>,
-    afm: Option<f64>,
-    deflection: f64,
-    moment: f64,
-    deflection_modal: f64,
-    static_deflection: f64,
-    static_moment: f64,
+/// A `/vehicle` message.
+#[derive(Debug, Clone, Serialize)]
+pub struct VehicleMessage {
+    /// Time.
+    pub t: f64,
+    /// The front axle's position over the span.
+    pub x: f64,
+    /// The first DOF.
+    pub z: f64,
+    /// Its acceleration.
+    pub z_ddot: f64,
+    /// The total contact force over the weight.
+    pub interaction_force: f64,
+    /// Each wheel.
+    pub wheels: Vec<WheelMessage>,
+    /// Every DOF.
+    pub dofs: Vec<f64>,
 }
 
-#[derive(Serialize)]
-struct MidspanMessage {
-    t: f64,
-    x: f64,
-    points: Vec<PointMessage>,
+/// One point of a `/midspan` message.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointMessage {
+    /// `y/b`.
+    pub y: f64,
+    /// `W / S_D`, or null.
+    pub afd: Option<f64>,
+    /// `M / S_M`, or null.
+    pub afm: Option<f64>,
+    /// `W`.
+    pub deflection: f64,
+    /// `M_x`.
+    pub moment: f64,
+    /// The mode-displacement deflection.
+    pub deflection_modal: f64,
+    /// `S_D`.
+    pub static_deflection: f64,
+    /// `S_M`.
+    pub static_moment: f64,
+}
+
+/// A `/midspan` message.
+#[derive(Debug, Clone, Serialize)]
+pub struct MidspanMessage {
+    /// Time.
+    pub t: f64,
+    /// The front axle's position over the span.
+    pub x: f64,
+    /// Each output point.
+    pub points: Vec<PointMessage>,
 }
 
 #[derive(Serialize)]
@@ -296,12 +460,26 @@ struct ModesMessage<'a> {
     phi: &'a [f64],
 }
 
+/// The messages of one instant.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    /// On `/vehicle`; its `t` is the frame's time.
+    pub vehicle: VehicleMessage,
+    /// On `/midspan`.
+    pub midspan: MidspanMessage,
+    /// On `/modes`: the modal coordinates.
+    pub phi: Vec<f64>,
+}
+
 /// What the MCAP records beside the samples.
-pub struct McapContext<'a> {
+pub struct McapContext<'a, S: Serialize> {
     /// The configuration after overrides, as TOML.
     pub resolved_config: &'a str,
-    /// The run's summary, published once on `/summary` at the end.
-    pub summary: &'a Summary,
+    /// The run's summary, published once on `/summary` at the end, as the
+    /// `--summary` file holds it.
+    pub summary: &'a S,
+    /// The strict schema of the summary.
+    pub summary_schema: Value,
     /// Free-form metadata, e.g. the model and the integrator.
     pub metadata: BTreeMap<String, String>,
 }
@@ -335,17 +513,32 @@ fn channel<W: Write + Seek>(
         .map_err(io)
 }
 
-/// Writes the samples of `result` as MCAP to `w`.
+/// Writes the samples of the paper's crossing `result`, its load on the
+/// lane `y/b = lane`, as MCAP to `w`.
 pub fn write_mcap<W: Write + Seek>(
     w: W,
     result: &RunResult,
-    context: &McapContext<'_>,
+    lane: f64,
+    context: &McapContext<'_, Summary>,
+) -> std::io::Result<()> {
+    let frames = result
+        .samples
+        .iter()
+        .map(|sample| paper_frame(sample, lane, context.summary));
+    write_frames(w, frames, context)
+}
+
+/// Writes `frames`, in time order, then the summary, as MCAP to `w`.
+pub fn write_frames<W: Write + Seek, S: Serialize>(
+    w: W,
+    frames: impl IntoIterator<Item = Frame>,
+    context: &McapContext<'_, S>,
 ) -> std::io::Result<()> {
     let mut writer = deterministic_writer(w)?;
     let vehicle = channel(&mut writer, "/vehicle", &vehicle_schema())?;
     let midspan = channel(&mut writer, "/midspan", &midspan_schema())?;
     let modes = channel(&mut writer, "/modes", &modes_schema())?;
-    let summary = channel(&mut writer, "/summary", &summary_schema())?;
+    let summary = channel(&mut writer, "/summary", &context.summary_schema)?;
     let mut sequence = 0u32;
     let mut put = |writer: &mut mcap::Writer<W>, channel_id: u16, time: u64, bytes: Vec<u8>| {
         sequence += 1;
@@ -357,23 +550,18 @@ pub fn write_mcap<W: Write + Seek>(
         };
         writer.write_to_known_channel(&header, &bytes).map_err(io)
     };
-    for sample in &result.samples {
-        let time = nanoseconds(sample.t);
-        put(
-            &mut writer,
-            vehicle,
-            time,
-            json_bytes(&vehicle_message(sample)),
-        )?;
-        let message = midspan_message(sample, context.summary);
-        put(&mut writer, midspan, time, json_bytes(&message))?;
+    let mut end = 0;
+    for frame in frames {
+        let time = nanoseconds(frame.vehicle.t);
+        put(&mut writer, vehicle, time, json_bytes(&frame.vehicle))?;
+        put(&mut writer, midspan, time, json_bytes(&frame.midspan))?;
         let phi = ModesMessage {
-            t: sample.t,
-            phi: &sample.phi,
+            t: frame.vehicle.t,
+            phi: &frame.phi,
         };
         put(&mut writer, modes, time, json_bytes(&phi))?;
+        end = time;
     }
-    let end = result.samples.last().map_or(0, |s| nanoseconds(s.t));
     put(&mut writer, summary, end, json_bytes(context.summary))?;
     let mut metadata = context.metadata.clone();
     metadata.insert("bridgedyn_version".into(), env!("CARGO_PKG_VERSION").into());
@@ -405,13 +593,27 @@ fn json_bytes(value: &impl Serialize) -> Vec<u8> {
     serde_json::to_vec(value).expect("messages serialise")
 }
 
-fn vehicle_message(s: &Sample) -> VehicleMessage {
-    VehicleMessage {
+/// The paper's one wheel: on the lane, at the load's position, carrying
+/// `R = (R/(Mg)) M g`.
+fn paper_frame(s: &Sample, lane: f64, summary: &Summary) -> Frame {
+    let vehicle = VehicleMessage {
         t: s.t,
         x: s.x,
         z: s.z,
         z_ddot: s.z_ddot,
         interaction_force: s.interaction_force,
+        wheels: vec![WheelMessage {
+            axle: 0,
+            x: s.x,
+            y: lane,
+            force: s.interaction_force * summary.vehicle.weight,
+        }],
+        dofs: vec![s.z],
+    };
+    Frame {
+        vehicle,
+        midspan: midspan_message(s, summary),
+        phi: s.phi.clone(),
     }
 }
 

@@ -1,0 +1,143 @@
+//! Time histories of a multi-axle crossing, for the MCAP: the state and the
+//! responses at step ends, thinned evenly in time to at most
+//! `output.max_samples` ([`crate::response::record::Thinning`]), so that the
+//! memory held does not grow with the step count. The peaks of the summary
+//! are refined between these samples, so no sample exceeds them.
+
+use super::run::VehicleCrossing;
+use crate::response::record::Thinning;
+
+/// One wheel at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelSample {
+    /// The axle it belongs to, front first.
+    pub axle: usize,
+    /// Its position over `a` (negative on the approach, above 1 past the
+    /// end).
+    pub x: f64,
+    /// Its lane, `y/b`.
+    pub y: f64,
+    /// Its contact force, compression positive, in the config's force units.
+    pub force: f64,
+}
+
+/// One output point at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointValues {
+    /// `W` by the mode-acceleration split.
+    pub deflection: f64,
+    /// `M_x` per unit width.
+    pub moment: f64,
+    /// `Σ Φ_j Y_j sin(k_j a/2)`: the mode-displacement deflection.
+    pub deflection_modal: f64,
+}
+
+/// The crossing at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleSample {
+    /// Time, s.
+    pub t: f64,
+    /// The front axle's position over `a`.
+    pub x: f64,
+    /// The vehicle's coordinates from its static equilibrium, positive down,
+    /// in the order of its DOF names.
+    pub dofs: Vec<f64>,
+    /// Their accelerations.
+    pub dof_accelerations: Vec<f64>,
+    /// The total contact force over the vehicle's weight.
+    pub interaction_force: f64,
+    /// Each wheel.
+    pub wheels: Vec<WheelSample>,
+    /// Each output point.
+    pub points: Vec<PointValues>,
+    /// The modal coordinates `Φ_j`, by frequency.
+    pub phi: Vec<f64>,
+}
+
+/// The state of one instant, as the sampler holds it.
+pub(super) struct Instant<'a> {
+    pub t: f64,
+    pub q: &'a [f64],
+    pub acc: &'a [f64],
+    pub forces: &'a [f64],
+    pub positions: &'a [f64],
+    /// The followed quantities, in [`super::Layout`] order.
+    pub values: &'a [f64],
+}
+
+/// Collects the samples of one run.
+pub struct VehicleRecorder {
+    thinning: Thinning,
+    samples: Vec<VehicleSample>,
+}
+
+impl VehicleRecorder {
+    /// At most `max_samples` (and the start) over `[0, t_end]`.
+    pub fn new(t_end: f64, max_samples: usize) -> Self {
+        Self {
+            thinning: Thinning::new(t_end, max_samples),
+            samples: Vec::new(),
+        }
+    }
+
+    /// Whether nothing is recorded yet.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Records `now` if it opens a new cell of time, and is not within a
+    /// nanosecond of the last sample (MCAP log times increase strictly).
+    pub(super) fn offer(&mut self, crossing: &VehicleCrossing, now: &Instant<'_>) {
+        let nanosecond = |t: f64| (t * 1e9).round();
+        if let Some(last) = self.samples.last()
+            && nanosecond(last.t) >= nanosecond(now.t)
+        {
+            return;
+        }
+        if self.thinning.admits(now.t) {
+            self.samples.push(sample(crossing, now));
+        }
+    }
+
+    /// The samples, in time order.
+    pub fn finish(self) -> Vec<VehicleSample> {
+        self.samples
+    }
+}
+
+fn sample(crossing: &VehicleCrossing, now: &Instant<'_>) -> VehicleSample {
+    let system = &crossing.system;
+    let n = system.modes();
+    let layout = crossing.layout();
+    let wheels = system
+        .wheels
+        .iter()
+        .zip(now.forces.iter().zip(now.positions))
+        .map(|(wheel, (&force, &x))| WheelSample {
+            axle: wheel.axle,
+            x,
+            y: wheel.lane,
+            force,
+        })
+        .collect();
+    let points = (0..layout.points)
+        .map(|i| {
+            let k = layout.point(i);
+            PointValues {
+                deflection: now.values[k],
+                moment: now.values[k + 2],
+                deflection_modal: crossing.modal_deflection(i, &now.q[..n]),
+            }
+        })
+        .collect();
+    VehicleSample {
+        t: now.t,
+        x: (system.start + system.speed * now.t) / system.span,
+        dofs: now.q[n..].to_vec(),
+        dof_accelerations: now.acc[n..].to_vec(),
+        interaction_force: now.values[0],
+        wheels,
+        points,
+        phi: now.q[..n].to_vec(),
+    }
+}
