@@ -205,7 +205,8 @@ By default the paper's scheme integrates: fixed RKN4 steps of solver.step
 (default 0.1) times the shortest period of the coupled system (bridge modes,
 vehicle, load passage); a step the coupled system makes unstable is refused
 (exit 3) with one suggested. solver.tolerance selects the adaptive RKN6(4)
-pair. Peaks are found on the continuous solution. Every peak's integration
+pair (for a damped multi-axle crossing, Dormand-Prince 5(4) in Nyström
+form). Peaks are found on the continuous solution. Every peak's integration
 error is estimated against a more accurate companion run; a run whose
 estimate exceeds solver.max_error (default 1e-3, relative) exits 3 naming
 the setting to change, and prints nothing else.
@@ -215,9 +216,10 @@ responses over the signed static extremes under Mg) with the load positions
 x/a where they occur, then the dynamic and static extremes of the deflection
 W and the moment Mx in the config's units. An AF whose static extreme is
 negligible (below 1e-3 of the largest among the points) is null, with a
-warning. -o writes the time histories as MCAP for Foxglove (/vehicle,
-/midspan, /modes, /summary; strict JSON schemas); --summary writes the JSON
-summary, every peak with its error estimate.";
+warning. -o writes the time histories as MCAP for Foxglove (/vehicle with
+every wheel's position and contact force and every DOF, /midspan, /modes,
+/summary; strict JSON schemas); --summary writes the JSON summary, every
+peak with its error estimate.";
 
 const STATICS_ABOUT: &str = "Static influence coefficients at the midspan output points.
 

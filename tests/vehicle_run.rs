@@ -1,5 +1,7 @@
 //! The multi-axle crossing (`bridgedyn run` on a `[vehicle]`): its error
-//! estimate is honest against a rerun at a quarter of the step; on a flat
+//! estimate is honest against a rerun at a quarter of the step; the
+//! adaptive pairs agree with fixed steps within their estimates; responses
+//! converge with the number of modes; on a flat
 //! approach road nothing happens, so starting early gives the paper's
 //! crossing; a symmetric vehicle on the centre lane loads both edges alike;
 //! a very slow crossing is static.
@@ -136,6 +138,72 @@ fn the_estimate_is_honest_against_a_quarter_step() {
     assert!(agreed >= cases / 3, "{agreed} of {cases} ran");
 }
 
+/// The adaptive pairs (RKN6(4)6FM undamped, Dormand-Prince 5(4) damped)
+/// against fixed RKN4 steps: each adaptive run exits 3 or agrees with a
+/// fixed-step run at a fifth of the default step within the estimates of
+/// both, so the fixed step and the adaptive pair agree and the adaptive
+/// estimate is honest.
+#[test]
+fn fixed_steps_and_the_adaptive_pairs_agree_within_their_estimates() {
+    let cases: usize = std::env::var("BRIDGEDYN_VEHICLE_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(40);
+    let mut r = Random(0xada9_0013);
+    let (mut agreed, mut inaccurate, mut worst) = (0, 0, 0.0f64);
+    let mut pairs = std::collections::BTreeMap::new();
+    for case in 0..cases {
+        let (preset, overrides) = random_case(&mut r);
+        let tolerance = 10f64.powf(r.uniform(-8.0, -4.0));
+        let mut adaptive = load(&preset, &overrides);
+        adaptive.solver.integration = Integration::Adaptive { tolerance };
+        if case % 3 == 0 {
+            // Undamped, for the undamped pair.
+            adaptive.damping.ratio = 0.0;
+            let vehicle = adaptive.vehicle.as_mut().unwrap();
+            for axle in &mut vehicle.description.axles {
+                axle.suspension_damping = 0.0;
+                axle.tyre_damping = 0.0;
+            }
+        }
+        let run = match summary(&adaptive) {
+            Ok(s) => s,
+            Err(Error::Inaccurate { .. }) => {
+                inaccurate += 1;
+                continue;
+            }
+            Err(e) => panic!("case {case} {preset} {overrides:?} at {tolerance:e}: {e}"),
+        };
+        *pairs.entry(run.integrator).or_insert(0) += 1;
+        let mut fixed = adaptive.clone();
+        fixed.solver.integration = Integration::PaperFixed { step: 0.02 };
+        fixed.solver.max_error = 1.0;
+        let reference = summary(&fixed).unwrap_or_else(|e| panic!("case {case} fixed: {e}"));
+        for ((name, a), (_, f)) in extremes(&run).iter().zip(extremes(&reference)) {
+            let difference = (a.value - f.value).abs();
+            let allowed = a.error + f.error;
+            assert!(
+                difference <= allowed,
+                "case {case} {preset} {overrides:?} at tolerance {tolerance:e} ({}): {name} {} \
+                 against {} at fixed steps: {difference:e} beyond the estimates {allowed:e}",
+                run.integrator,
+                a.value,
+                f.value
+            );
+            if allowed > 0.0 {
+                worst = worst.max(difference / allowed);
+            }
+        }
+        agreed += 1;
+    }
+    eprintln!(
+        "{agreed} agree (largest difference {worst:.2} of the two estimates), {inaccurate} \
+         exit 3 on their estimate; by pair {pairs:?}"
+    );
+    assert!(agreed >= cases / 2, "{agreed} of {cases} ran");
+    assert_eq!(pairs.len(), 2, "both pairs exercised: {pairs:?}");
+}
+
 /// The vehicle rests in equilibrium on a flat rigid approach: starting 1 m
 /// early changes nothing, so the multi-axle crossing of the paper's sprung
 /// mass gives the paper's crossing within both estimates.
@@ -219,4 +287,54 @@ fn a_lone_far_point_has_no_amplification_factor() {
     assert_eq!((far.afd_max, far.afm_max), (None, None));
     assert!(far.deflection_max.value.is_finite() && far.deflection_max.value != 0.0);
     assert!(centre.afd_max.is_some());
+}
+
+/// Responses converge with the number of modes: the tractor-semitrailer on
+/// an eccentric lane of the plate, with 5, 7 and 9 transverse modes, against
+/// 13. The largest relative difference of the points' peak deflections and
+/// moments from the 13-mode values shrinks with every step up (single peaks
+/// may meet the reference early, within the integration's estimate of about
+/// 1e-5), and every peak is within 1e-4 at 9 modes.
+#[test]
+fn responses_converge_with_the_number_of_modes() {
+    let run = |n: usize| {
+        let overrides = [
+            "vehicle.lane=0.25".to_string(),
+            "solver.m=[1]".to_string(),
+            format!("solver.n={n}"),
+            "solver.step=0.05".to_string(),
+        ];
+        summary(&load("tractor-semitrailer", &overrides)).unwrap()
+    };
+    let peaks = |s: &VehicleSummary| -> Vec<(String, f64)> {
+        s.points
+            .iter()
+            .flat_map(|p| {
+                [
+                    (format!("W max at y/b = {}", p.y), p.deflection_max.value),
+                    (format!("M max at y/b = {}", p.y), p.moment_max.value),
+                ]
+            })
+            .collect()
+    };
+    let reference = peaks(&run(13));
+    let mut largest = Vec::new();
+    let mut last = Vec::new();
+    for n in [5, 7, 9] {
+        let differences: Vec<f64> = peaks(&run(n))
+            .iter()
+            .zip(&reference)
+            .map(|((_, value), (_, exact))| ((value - exact) / exact).abs())
+            .collect();
+        eprintln!("{n} modes: relative differences from 13 modes {differences:?}");
+        largest.push(differences.iter().copied().fold(0.0, f64::max));
+        last = differences;
+    }
+    assert!(
+        largest.windows(2).all(|w| w[1] < w[0]),
+        "the largest differences at 5, 7, 9 modes: {largest:?}"
+    );
+    for (d, (name, _)) in last.iter().zip(&reference) {
+        assert!(*d < 1e-4, "{name}: {d:e} from 13 modes at 9");
+    }
 }
