@@ -17,9 +17,20 @@ use std::path::Path;
 const PAPER_STEP: config::Integration = config::Integration::PaperFixed { step: 0.1 };
 
 fn system(harmonics: &str) -> MultiAxleSystem {
+    tracked_system(harmonics, false)
+}
+
+/// The tractor-semitrailer on `harmonics`; with `tracked`, each of its five
+/// axles on two wheels 1.8 m apart (ten wheels) and its bodies rolling.
+fn tracked_system(harmonics: &str, tracked: bool) -> MultiAxleSystem {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
-    let scenario = config::load(&path, &[format!("solver.m={harmonics}")]).unwrap();
+    let mut overrides = vec![format!("solver.m={harmonics}")];
+    if tracked {
+        overrides.extend((0..5).map(|j| format!("vehicle.axle.{j}.track=1.8")));
+        overrides.extend((0..2).map(|b| format!("vehicle.body.{b}.roll_inertia=3.0e4")));
+    }
+    let scenario = config::load(&path, &overrides).unwrap();
     let vehicle = scenario.vehicle.as_ref().unwrap();
     let zeta = |p: &[f64]| vec![0.0; p.len()];
     MultiAxleSystem::new(&scenario, vehicle, 20.0, &zeta).unwrap()
@@ -71,6 +82,12 @@ fn bench_coupled(c: &mut Criterion) {
             b.iter(|| integrate_crossing(black_box(&system), &RKN4, control, &mut Ignore).unwrap())
         });
     }
+    // Twice the wheels at 15 modes, at the same step.
+    let ten_wheels = tracked_system(all[1].1, true);
+    assert_eq!(ten_wheels.wheels.len(), 10);
+    c.bench_function("coupled/modes_15_ten_wheels_same_step", |b| {
+        b.iter(|| integrate_crossing(black_box(&ten_wheels), &RKN4, control, &mut Ignore).unwrap())
+    });
 }
 
 criterion_group!(benches, bench_coupled, bench_run);

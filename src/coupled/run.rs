@@ -400,22 +400,21 @@ impl VehicleCrossing {
         times
     }
 
-    /// Every quantity at one instant, into `out`; `forces` is scratch.
+    /// Every quantity at one instant, into `out`, from the state and the
+    /// wheels' contact `forces`; `positions` is scratch.
     #[allow(clippy::too_many_arguments)]
     fn quantities(
         &self,
         on: &[bool],
         t: f64,
-        q: &[f64],
         v: &[f64],
         acc: &[f64],
-        forces: &mut [f64],
+        forces: &[f64],
         positions: &mut [f64],
         out: &mut [f64],
     ) {
         let system = &self.system;
         let layout = self.layout();
-        system.contact_forces_with(on, t, q, v, forces);
         let total: f64 = forces.iter().sum::<f64>() / system.weight;
         out[0] = total;
         out[1] = -total;
@@ -516,23 +515,23 @@ impl Sampler {
         times.extend(inside.map(|t| (t, true)));
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
         for &(t, kink) in &times {
+            let system = &crossing.system;
             if t == step.t1 {
                 self.q.copy_from_slice(step.q1);
                 self.v.copy_from_slice(step.v1);
                 self.acc.copy_from_slice(step.a1);
+                system.contact_forces_with(&on, t, &self.q, &self.v, &mut self.forces);
             } else {
                 step.interpolate(t, &mut self.q, &mut self.v);
-                crossing
-                    .system
-                    .accel_with(&on, t, &self.q, &self.v, &mut self.acc);
+                let forces = Some(&mut self.forces[..]);
+                system.accel_and_forces_with(&on, t, &self.q, &self.v, &mut self.acc, forces);
             }
             crossing.quantities(
                 &on,
                 t,
-                &self.q,
                 &self.v,
                 &self.acc,
-                &mut self.forces,
+                &self.forces,
                 &mut self.positions,
                 &mut self.values,
             );

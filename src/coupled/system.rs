@@ -29,6 +29,11 @@ pub struct WheelCoupling {
     pub damping: f64,
     /// `F_w,static`.
     pub static_load: f64,
+    /// `(cos k d_w, sin k d_w)` per distinct harmonic `k`: the wheel's phase
+    /// behind the front axle, so that `sin k x_w` follows from the front
+    /// axle's `sin k x, cos k x` by the angle-difference formula instead of
+    /// a `sin_cos` per wheel and harmonic.
+    pub rotation: Vec<(f64, f64)>,
 }
 
 /// The coupled equations of one crossing.
@@ -86,6 +91,9 @@ impl MultiAxleSystem {
                 "the vehicle has {n} degrees of freedom; at most {MAX_VEHICLE_DOFS} are supported"
             )));
         }
+        let mut harmonics: Vec<f64> = modes.wavenumber.clone();
+        harmonics.sort_by(f64::total_cmp);
+        harmonics.dedup();
         let wheels = assembled
             .wheels
             .iter()
@@ -104,6 +112,13 @@ impl MultiAxleSystem {
                 stiffness: wheel.stiffness,
                 damping: wheel.damping,
                 static_load: wheel.static_load,
+                rotation: harmonics
+                    .iter()
+                    .map(|k| {
+                        let (s, c) = (k * wheel.position).sin_cos();
+                        (c, s)
+                    })
+                    .collect(),
             })
             .collect();
         let mass_inverse = assembled
@@ -118,9 +133,6 @@ impl MultiAxleSystem {
             .zip(&modes.omega)
             .map(|(z, p)| 2.0 * z * p)
             .collect();
-        let mut harmonics: Vec<f64> = modes.wavenumber.clone();
-        harmonics.sort_by(f64::total_cmp);
-        harmonics.dedup();
         let harmonic_of_mode = modes
             .wavenumber
             .iter()
@@ -181,8 +193,17 @@ impl MultiAxleSystem {
 
     /// `(r, r')` on `wheel`'s lane at `x`, from the modes.
     fn deck_at(&self, wheel: &WheelCoupling, x: f64, q: &[f64], v: &[f64]) -> (f64, f64) {
-        let trig = Trig::at(&self.harmonics, x);
+        let mut trig = Trig::empty();
+        trig.set(&self.harmonics, x);
         self.deck_with(wheel, &trig, q, v)
+    }
+
+    /// The front axle's `(sin k x, cos k x)` at `t`, to be shifted to each
+    /// wheel by [`Trig::set_behind`].
+    fn front_trig(&self, t: f64) -> Trig {
+        let mut front = Trig::empty();
+        front.set(&self.harmonics, self.start + self.speed * t);
+        front
     }
 
     fn deck_with(&self, wheel: &WheelCoupling, trig: &Trig, q: &[f64], v: &[f64]) -> (f64, f64) {
@@ -200,9 +221,12 @@ impl MultiAxleSystem {
     /// others on the rigid road).
     pub fn contact_forces_with(&self, on: &[bool], t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
         let n = self.modes();
+        let front = self.front_trig(t);
+        let mut trig = Trig::empty();
         for ((wheel, force), &on) in self.wheels.iter().zip(out.iter_mut()).zip(on) {
             let (r, rate) = if on {
-                self.deck_at(wheel, self.wheel_position(wheel, t), q, v)
+                trig.set_behind(&front, wheel, self.wheel_position(wheel, t));
+                self.deck_with(wheel, &trig, q, v)
             } else {
                 (0.0, 0.0)
             };
@@ -283,6 +307,21 @@ impl MultiAxleSystem {
 
     /// The accelerations with the wheels `on` the deck.
     pub fn accel_with(&self, on: &[bool], t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.accel_and_forces_with(on, t, q, v, out, None);
+    }
+
+    /// [`Self::accel_with`], and each wheel's contact force into `forces`
+    /// when given (as [`Self::contact_forces_with`], without reading the
+    /// deck twice).
+    pub fn accel_and_forces_with(
+        &self,
+        on: &[bool],
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+        mut forces: Option<&mut [f64]>,
+    ) {
         let n = self.modes();
         let nv = self.vehicle_dofs;
         let (qv, vv) = (&q[n..], &v[n..]);
@@ -293,13 +332,24 @@ impl MultiAxleSystem {
         let force = &mut force[..nv];
         Self::subtract_product(&self.damping, vv, force);
         Self::subtract_product(&self.stiffness, qv, force);
-        for (wheel, _) in self.wheels.iter().zip(on).filter(|(_, on)| **on) {
-            let trig = Trig::at(&self.harmonics, self.wheel_position(wheel, t));
+        let front = self.front_trig(t);
+        let mut trig = Trig::empty();
+        for (w, (wheel, &on)) in self.wheels.iter().zip(on).enumerate() {
+            if !on {
+                if let Some(forces) = forces.as_deref_mut() {
+                    forces[w] = self.contact_force(wheel, qv, vv, 0.0, 0.0);
+                }
+                continue;
+            }
+            trig.set_behind(&front, wheel, self.wheel_position(wheel, t));
             let (r, rate) = self.deck_with(wheel, &trig, q, v);
             for (f, e) in force.iter_mut().zip(&wheel.contact) {
                 *f += e * (wheel.stiffness * r + wheel.damping * rate);
             }
             let contact = self.contact_force(wheel, qv, vv, r, rate);
+            if let Some(forces) = forces.as_deref_mut() {
+                forces[w] = contact;
+            }
             let modes = out[..n]
                 .iter_mut()
                 .zip(&wheel.load)
@@ -316,6 +366,7 @@ impl MultiAxleSystem {
 
 /// `(sin k x, cos k x)` of each distinct harmonic at one wheel, cached for
 /// the first [`Trig::CACHED`] harmonics (the rest are evaluated on demand).
+/// Filled in place, so that an evaluation copies no tables.
 struct Trig {
     x: f64,
     values: [(f64, f64); Trig::CACHED],
@@ -324,12 +375,32 @@ struct Trig {
 impl Trig {
     const CACHED: usize = 32;
 
-    fn at(harmonics: &[f64], x: f64) -> Self {
-        let mut values = [(0.0, 0.0); Self::CACHED];
-        for (v, k) in values.iter_mut().zip(harmonics) {
+    fn empty() -> Self {
+        Self {
+            x: 0.0,
+            values: [(0.0, 0.0); Self::CACHED],
+        }
+    }
+
+    fn set(&mut self, harmonics: &[f64], x: f64) {
+        self.x = x;
+        for (v, k) in self.values.iter_mut().zip(harmonics) {
             *v = (k * x).sin_cos();
         }
-        Self { x, values }
+    }
+
+    /// The values at `wheel`, at `x`, from the front axle's: shifted back by
+    /// its `rotation`, `sin(a − b) = sin a cos b − cos a sin b`, and likewise.
+    fn set_behind(&mut self, front: &Trig, wheel: &WheelCoupling, x: f64) {
+        self.x = x;
+        let shifted = self
+            .values
+            .iter_mut()
+            .zip(&front.values)
+            .zip(&wheel.rotation);
+        for ((v, &(s, c)), &(cd, sd)) in shifted {
+            *v = (s * cd - c * sd, c * cd + s * sd);
+        }
     }
 
     fn get(&self, harmonic: usize, k: f64) -> (f64, f64) {
