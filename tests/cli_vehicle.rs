@@ -544,3 +544,41 @@ fn a_load_run_reports_its_axle_and_vehicle() {
     assert!((number(&vehicle["weight"]) / (18000.0 * 9.81) - 1.0).abs() < 1e-14);
     assert!((number(&axle["static_load"]) / (18000.0 * 9.81) - 1.0).abs() < 1e-14);
 }
+
+/// A sweep over `vehicle.preset` runs each preset: each row's factors are
+/// that preset's single run.
+#[test]
+fn a_sweep_over_presets_runs_each_preset() {
+    let truck = std::fs::read_to_string("configs/vehicles/two-axle-truck.toml").unwrap();
+    let bridge = &truck[..truck.find("[vehicle]").unwrap()];
+    let config = write(
+        "by-preset.toml",
+        &format!("{bridge}[vehicle]\npreset = \"two-axle-truck\"\nspeed = 20.0\nlane = 0.1\n"),
+    );
+    let config = config.to_str().unwrap();
+    let out = scratch_dir("cli_vehicle").join("presets.csv");
+    let grid = "vehicle.preset=quarter-car,tractor-semitrailer,full-car";
+    let status = bridgedyn()
+        .args(["sweep", config, "--grid", grid, "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let csv = std::fs::read_to_string(&out).unwrap();
+    for preset in ["quarter-car", "tractor-semitrailer", "full-car"] {
+        let single = json_doc(
+            "run",
+            &[config, "--set", &format!("vehicle.preset=\"{preset}\"")],
+        );
+        assert_eq!(single["vehicle"]["preset"], preset);
+        let row = csv
+            .lines()
+            .find(|r| r.starts_with(&format!("{preset},0.45,")))
+            .unwrap_or_else(|| panic!("no row of {preset} in {csv}"));
+        let afm: f64 = row.split(',').nth(3).unwrap().parse().unwrap();
+        assert_eq!(afm, number(&single["points"][2]["afm_max"]), "{row}");
+    }
+}
