@@ -512,22 +512,6 @@ fn crowded_spectra_get_a_row_of_panels_per_point() {
     assert!(text.contains("width=\"1920\""), "two columns of 960 px");
 }
 
-/// The /vehicle and /midspan messages of a run MCAP, read with the mcap crate.
-fn messages(path: &Path) -> (Vec<Value>, Vec<Value>) {
-    let bytes = std::fs::read(path).unwrap();
-    let (mut vehicle, mut midspan) = (Vec::new(), Vec::new());
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
-        let m = m.unwrap();
-        let v: Value = serde_json::from_slice(&m.data).unwrap();
-        match m.channel.topic.as_str() {
-            "/vehicle" => vehicle.push(v),
-            "/midspan" => midspan.push(v),
-            _ => {}
-        }
-    }
-    (vehicle, midspan)
-}
-
 #[test]
 fn history_figure_draws_the_run_and_its_peaks() {
     let mcap = scratch("fig11.mcap");
@@ -542,7 +526,7 @@ fn history_figure_draws_the_run_and_its_peaks() {
         summary.to_str().unwrap(),
     ]);
     ok(&["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
-    let (vehicle, midspan) = messages(&mcap);
+    let (vehicle, midspan) = common::run_messages(&mcap);
     let f = |v: &Value| v.as_f64().unwrap();
     let force: Vec<(f64, f64)> = vehicle
         .iter()
@@ -1006,7 +990,7 @@ fn foxglove_layout_plots_channels_a_run_writes() {
         "-o",
         mcap.to_str().unwrap(),
     ]);
-    let (vehicle, midspan) = messages(&mcap);
+    let (vehicle, midspan) = common::run_messages(&mcap);
     // A multi-axle run writes the same channels, with more wheels and DOFs.
     let semi = scratch("layout-semi.mcap");
     ok(&[
@@ -1015,7 +999,7 @@ fn foxglove_layout_plots_channels_a_run_writes() {
         "-o",
         semi.to_str().unwrap(),
     ]);
-    let (semi_vehicle, semi_midspan) = messages(&semi);
+    let (semi_vehicle, semi_midspan) = common::run_messages(&semi);
     let panels = layout["configById"].as_object().unwrap();
     assert!(panels.len() >= 3);
     let mut plotted = Vec::new();

@@ -42,19 +42,7 @@ fn run_case(extra: &[&str], mcap: &std::path::Path, summary: &std::path::Path) {
 fn mcap_is_read_back_by_an_independent_reader() {
     let (mcap, summary) = (scratch("fig11.mcap"), scratch("fig11.json"));
     run_case(&[], &mcap, &summary);
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = common::python()
-        .arg(script)
-        .arg(&mcap)
-        .arg(&summary)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::read_back(&mcap, &summary);
 }
 
 #[test]

@@ -286,22 +286,6 @@ fn bad_vehicles_are_refused_by_key() {
     );
 }
 
-/// The `/vehicle` and `/midspan` messages of an MCAP.
-fn messages(path: &std::path::Path) -> (Vec<Value>, Vec<Value>) {
-    let bytes = std::fs::read(path).unwrap();
-    let (mut vehicle, mut midspan) = (Vec::new(), Vec::new());
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
-        let m = m.unwrap();
-        let v: Value = serde_json::from_slice(&m.data).unwrap();
-        match m.channel.topic.as_str() {
-            "/vehicle" => vehicle.push(v),
-            "/midspan" => midspan.push(v),
-            _ => {}
-        }
-    }
-    (vehicle, midspan)
-}
-
 /// Runs `config` with `-o` and `--summary` into `name.mcap`, `name.json`.
 fn run_with_mcap(name: &str, config: &str, extra: &[&str]) -> (PathBuf, PathBuf) {
     let dir = scratch_dir("cli_vehicle");
@@ -337,19 +321,7 @@ fn run_with_mcap(name: &str, config: &str, extra: &[&str]) -> (PathBuf, PathBuf)
 fn a_multi_axle_mcap_is_read_back_by_an_independent_reader() {
     let config = "configs/vehicles/tractor-semitrailer.toml";
     let (mcap, summary) = run_with_mcap("semi", config, &[]);
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = common::python()
-        .arg(script)
-        .arg(&mcap)
-        .arg(&summary)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::read_back(&mcap, &summary);
     let written: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     assert_eq!(written["axles"].as_array().unwrap().len(), 5);
     assert_eq!(written["vehicle"]["dofs"].as_array().unwrap().len(), 8);
@@ -374,7 +346,7 @@ fn a_multi_axle_mcap_shows_rest_before_the_deck_and_symmetry_on_the_centre() {
     );
     let written: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     let axles = written["axles"].as_array().unwrap();
-    let (vehicle, midspan) = messages(&mcap);
+    let (vehicle, midspan) = common::run_messages(&mcap);
     assert!(vehicle.len() > 100, "{} samples", vehicle.len());
     let mut before = 0;
     for (v, m) in vehicle.iter().zip(&midspan) {

@@ -99,3 +99,37 @@ pub fn python() -> std::process::Command {
     });
     std::process::Command::new(interpreter)
 }
+
+/// The `/vehicle` and `/midspan` messages of a run's MCAP, in file order.
+pub fn run_messages(path: &std::path::Path) -> (Vec<Value>, Vec<Value>) {
+    let bytes = std::fs::read(path).unwrap();
+    let (mut vehicle, mut midspan) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        match m.channel.topic.as_str() {
+            "/vehicle" => vehicle.push(v),
+            "/midspan" => midspan.push(v),
+            _ => {}
+        }
+    }
+    (vehicle, midspan)
+}
+
+/// Reads a run's MCAP back with the independent reader
+/// `tests/read_mcap.py` against its summary file; fails with its output.
+pub fn read_back(mcap: &std::path::Path, summary: &std::path::Path) {
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
+    let out = python()
+        .arg(script)
+        .arg(mcap)
+        .arg(summary)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

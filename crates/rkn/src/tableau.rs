@@ -189,6 +189,17 @@ const fn times<const S: usize>(w: &[f64; S], a: &[[f64; S]; S]) -> [f64; S] {
     out
 }
 
+/// Dormand-Prince's fifth-order weights, also the last row of its `A`.
+const DOPRI_B: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
+
 /// The Dormand-Prince pair RK5(4)7M (J. R. Dormand and P. J. Prince, "A
 /// family of embedded Runge-Kutta formulae", *J. Comput. Appl. Math.* 6
 /// (1980) 19-26; the coefficients as in Hairer, Nørsett & Wanner, *Solving
@@ -225,25 +236,9 @@ pub const DOPRI54: Tableau<7> = nystrom_of_runge_kutta(
             0.0,
             0.0,
         ],
-        [
-            35.0 / 384.0,
-            0.0,
-            500.0 / 1113.0,
-            125.0 / 192.0,
-            -2187.0 / 6784.0,
-            11.0 / 84.0,
-            0.0,
-        ],
+        DOPRI_B,
     ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-        0.0,
-    ],
+    DOPRI_B,
     [
         5179.0 / 57600.0,
         0.0,

@@ -39,6 +39,15 @@ struct Damped {
     zeta: f64,
 }
 
+impl Damped {
+    /// The exact solution from `q(0) = 1`, `q'(0) = 0`.
+    fn exact(&self, t: f64) -> f64 {
+        let decay = self.zeta * self.omega;
+        let wd = self.omega * (1.0 - self.zeta * self.zeta).sqrt();
+        (-decay * t).exp() * ((wd * t).cos() + decay / wd * (wd * t).sin())
+    }
+}
+
 impl DampedSecondOrderSystem for Damped {
     fn dimension(&self) -> usize {
         1
@@ -145,9 +154,8 @@ fn rkn4_order_is_four_with_damping() {
         omega: 3.0,
         zeta: 0.1,
     };
-    let wd = 3.0 * (1.0f64 - 0.01).sqrt();
     let t = 5.0_f64;
-    let exact = (-0.3 * t).exp() * ((wd * t).cos() + 0.3 / wd * (wd * t).sin());
+    let exact = system.exact(t);
     let errors = fixed_errors(&system, &RKN4, exact, t, &[0.02, 0.01, 0.005]);
     let order = observed_order(&errors);
     println!("RKN4, damped: observed order {order:.3}");
@@ -165,9 +173,8 @@ fn dopri54_order_is_five_with_damping() {
         omega: 3.0,
         zeta: 0.1,
     };
-    let wd = 3.0 * (1.0f64 - 0.01).sqrt();
     let t = 5.0_f64;
-    let exact = (-0.3 * t).exp() * ((wd * t).cos() + 0.3 / wd * (wd * t).sin());
+    let exact = system.exact(t);
     let errors = fixed_errors(&system, &DOPRI54, exact, t, &[0.1, 0.05, 0.025]);
     let order = observed_order(&errors);
     println!("DOPRI5(4) as RKN, damped: observed order {order:.3}");
@@ -199,9 +206,8 @@ fn dopri54_adaptive_error_follows_the_tolerance_with_damping() {
         omega: 20.0,
         zeta: 0.05,
     };
-    let wd = 20.0 * (1.0f64 - 0.0025).sqrt();
     let t = 2.0_f64;
-    let exact = (-t).exp() * ((wd * t).cos() + 1.0 / wd * (wd * t).sin());
+    let exact = system.exact(t);
     let mut errors = Vec::new();
     for tol in [1e-6, 1e-8, 1e-10] {
         let (q, outcome) = final_state(
