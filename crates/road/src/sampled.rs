@@ -1,0 +1,136 @@
+//! A track given by samples `(x_k, z_k)`, linearly interpolated, with its
+//! exact moving average: the antiderivative of a piecewise-linear function
+//! is piecewise quadratic, `I(x) = I_k + (x − x_k)(z_k + (x − x_k) s_k/2)`
+//! with `s_k` the segment's slope, so `(I(x + ℓ/2) − I(x − ℓ/2))/ℓ` is the
+//! envelope at `x` without quadrature error.
+
+use crate::RoadError;
+
+/// Samples of one track.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledTrack {
+    x: Vec<f64>,
+    z: Vec<f64>,
+    /// `∫_{x_0}^{x_k} z`.
+    prefix: Vec<f64>,
+    /// `(x_0, Δx)` when the samples are evenly spaced (an index, not a search).
+    uniform: Option<(f64, f64)>,
+}
+
+impl SampledTrack {
+    /// Samples at strictly increasing `x` (at least two, all finite).
+    pub fn new(x: Vec<f64>, z: Vec<f64>) -> Result<Self, RoadError> {
+        if x.len() != z.len() || x.len() < 2 {
+            return Err(RoadError::Profile(format!(
+                "a profile needs at least two samples of x and elevation (got {} x, {} z)",
+                x.len(),
+                z.len()
+            )));
+        }
+        if let Some(k) = (0..x.len()).find(|&k| !x[k].is_finite() || !z[k].is_finite()) {
+            return Err(RoadError::Profile(format!(
+                "sample {}: x = {}, elevation = {} is not a finite number",
+                k + 1,
+                x[k],
+                z[k]
+            )));
+        }
+        if let Some(k) = (1..x.len()).find(|&k| x[k] <= x[k - 1]) {
+            return Err(RoadError::Profile(format!(
+                "sample {}: x = {} does not increase from the sample before ({})",
+                k + 1,
+                x[k],
+                x[k - 1]
+            )));
+        }
+        let mut prefix = vec![0.0; x.len()];
+        for k in 1..x.len() {
+            prefix[k] = prefix[k - 1] + 0.5 * (z[k] + z[k - 1]) * (x[k] - x[k - 1]);
+        }
+        Ok(Self {
+            x,
+            z,
+            prefix,
+            uniform: None,
+        })
+    }
+
+    /// Samples `z` at `x_0 + k Δx`.
+    pub fn evenly(x0: f64, dx: f64, z: Vec<f64>) -> Result<Self, RoadError> {
+        let x = (0..z.len()).map(|k| x0 + k as f64 * dx).collect();
+        let mut track = Self::new(x, z)?;
+        track.uniform = Some((x0, dx));
+        Ok(track)
+    }
+
+    /// The first and last `x`.
+    pub fn range(&self) -> (f64, f64) {
+        (self.x[0], self.x[self.x.len() - 1])
+    }
+
+    /// The sample positions.
+    pub fn positions(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The segment holding `x` (clamped to the first and last).
+    fn segment(&self, x: f64) -> usize {
+        let last = self.x.len() - 2;
+        let k = match self.uniform {
+            Some((x0, dx)) => ((x - x0) / dx).floor().max(0.0) as usize,
+            None => self.x.partition_point(|&xk| xk <= x).saturating_sub(1),
+        };
+        k.min(last)
+    }
+
+    /// The elevation at `x` (the end values beyond the samples).
+    pub fn at(&self, x: f64) -> f64 {
+        let (lo, hi) = self.range();
+        let x = x.clamp(lo, hi);
+        let k = self.segment(x);
+        self.z[k] + (x - self.x[k]) * self.slope_of(k)
+    }
+
+    /// The slope at `x`, from the right at a sample.
+    pub fn slope(&self, x: f64) -> f64 {
+        let (lo, hi) = self.range();
+        if x < lo || x > hi {
+            return 0.0;
+        }
+        self.slope_of(self.segment(x))
+    }
+
+    fn slope_of(&self, k: usize) -> f64 {
+        (self.z[k + 1] - self.z[k]) / (self.x[k + 1] - self.x[k])
+    }
+
+    /// `∫_{x_0}^{x} z`, the track held at its end values beyond the samples.
+    pub fn integral(&self, x: f64) -> f64 {
+        let (lo, hi) = self.range();
+        if x < lo {
+            return (x - lo) * self.z[0];
+        }
+        if x > hi {
+            return self.prefix[self.x.len() - 1] + (x - hi) * self.z[self.z.len() - 1];
+        }
+        let k = self.segment(x);
+        let d = x - self.x[k];
+        self.prefix[k] + d * (self.z[k] + 0.5 * d * self.slope_of(k))
+    }
+
+    /// The elevation through a moving average of `length`.
+    pub fn enveloped(&self, x: f64, length: f64) -> f64 {
+        if length == 0.0 {
+            return self.at(x);
+        }
+        (self.integral(x + 0.5 * length) - self.integral(x - 0.5 * length)) / length
+    }
+
+    /// Its slope.
+    pub fn enveloped_slope(&self, x: f64, length: f64) -> f64 {
+        if length == 0.0 {
+            return self.slope(x);
+        }
+        (self.at(x + 0.5 * length) - self.at(x - 0.5 * length)) / length
+    }
+}

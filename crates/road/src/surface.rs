@@ -1,0 +1,116 @@
+//! The road as the wheels see it: each track's base profile (flat, random
+//! or measured) plus the features, through the tyre's moving average. A
+//! wheel on the vehicle's centre line (`track = 0`) reads the mean of the
+//! two tracks.
+
+use crate::{Feature, SampledTrack};
+
+/// Which track a wheel reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The track on the `+y` side of the vehicle's centre line.
+    Left,
+    /// The `−y` side.
+    Right,
+    /// Their mean, for a wheel on the centre line.
+    Mean,
+}
+
+/// One track's base profile.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Track {
+    /// Level.
+    Flat,
+    /// Generated and already enveloped (in its spectrum).
+    Generated(SampledTrack),
+    /// Measured samples, enveloped when read.
+    Measured(SampledTrack),
+}
+
+impl Track {
+    fn at(&self, x: f64, envelope: f64) -> (f64, f64) {
+        match self {
+            Track::Flat => (0.0, 0.0),
+            Track::Generated(t) => (t.at(x), t.slope(x)),
+            Track::Measured(t) => (t.enveloped(x, envelope), t.enveloped_slope(x, envelope)),
+        }
+    }
+}
+
+/// The whole road.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// The `+y` track.
+    pub left: Track,
+    /// The `−y` track.
+    pub right: Track,
+    /// Added to both.
+    pub features: Vec<Feature>,
+    /// `ℓ`, m.
+    pub envelope: f64,
+}
+
+impl Surface {
+    /// A level road.
+    pub fn flat() -> Self {
+        Self {
+            left: Track::Flat,
+            right: Track::Flat,
+            features: Vec::new(),
+            envelope: 0.0,
+        }
+    }
+
+    /// Whether it is level everywhere.
+    pub fn is_flat(&self) -> bool {
+        self.left == Track::Flat && self.right == Track::Flat && self.features.is_empty()
+    }
+
+    /// `(elevation, slope)` of `side` at `x`, as the tyre sees them.
+    pub fn at(&self, side: Side, x: f64) -> (f64, f64) {
+        let base = match side {
+            Side::Left => self.left.at(x, self.envelope),
+            Side::Right => self.right.at(x, self.envelope),
+            Side::Mean => {
+                let (l, r) = (
+                    self.left.at(x, self.envelope),
+                    self.right.at(x, self.envelope),
+                );
+                (0.5 * (l.0 + r.0), 0.5 * (l.1 + r.1))
+            }
+        };
+        self.features.iter().fold(base, |(z, s), f| {
+            (
+                z + f.enveloped(x, self.envelope),
+                s + f.enveloped_slope(x, self.envelope),
+            )
+        })
+    }
+
+    /// Where the features' enveloped elevations have kinks, ascending.
+    pub fn kinks(&self) -> Vec<f64> {
+        let mut all: Vec<f64> = self
+            .features
+            .iter()
+            .flat_map(|f| f.kinks(self.envelope))
+            .collect();
+        all.sort_by(f64::total_cmp);
+        all.dedup();
+        all
+    }
+
+    /// The range of `x` a measured track covers, if any (the path must lie
+    /// inside it).
+    pub fn measured_range(&self) -> Option<(f64, f64)> {
+        let ranges: Vec<(f64, f64)> = [&self.left, &self.right]
+            .into_iter()
+            .filter_map(|t| match t {
+                Track::Measured(s) => Some(s.range()),
+                _ => None,
+            })
+            .collect();
+        ranges
+            .into_iter()
+            .reduce(|a, b| (a.0.max(b.0), a.1.min(b.1)))
+    }
+}
