@@ -108,7 +108,31 @@ pub enum Command {
     /// A vehicle's degrees of freedom, static axle loads and natural frequencies.
     #[command(long_about = VEHICLE_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
     Vehicle(VehicleArgs),
+    /// The road each wheel track sees, as CSV, and its estimated spectrum.
+    #[command(long_about = ROAD_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
+    Road(RoadArgs),
 }
+
+const ROAD_ABOUT: &str = "The road each wheel track sees, as CSV, and its estimated spectrum.
+
+Builds the config's [road] over the whole path of its vehicle (from the last
+axle's start to the front axle's end, x in bridge coordinates, m) and writes
+the elevations (m, positive up) the left (+y) and right (-y) wheel tracks
+see after the tyre's envelopment, every 0.01 m, as CSV with the header
+x,left,right. A wheel on the vehicle's centre line reads their mean.
+
+The road is level, or random after ISO 8608 (road.class A-H at the class's
+geometric-mean Gd(n0), or road.psd = Gd(n0) in m^3; n0 = 0.1 cycles/m,
+road.waviness w default 2, road.band default [0.01, 4] cycles/m,
+road.seed default 1, road.tracks \"coherent\" (default), \"identical\" or
+\"independent\"), or measured (road.profile, a CSV x,left[,right] in m,
+relative to the config's folder, linearly interpolated); [[road.feature]]s
+(ramp, step, cosine-bump, joint: position, length, height in m) are added.
+road.envelope (default 0) is the tyre's moving-average length in m.
+
+--psd writes Welch's estimate of each track's one-sided PSD (m^3) with the
+target G_d(n) times the envelope's sinc^2 gain, as CSV n,left,right,target
+(target empty for a measured or level road).";
 
 const VEHICLE_ABOUT: &str =
     "A vehicle's degrees of freedom, static axle loads and natural frequencies.
@@ -386,6 +410,22 @@ pub struct ConfigArgs {
     /// order after the file.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
+}
+
+/// `bridgedyn road`.
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Write the elevations to this CSV (`x,left,right`, m).
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    pub output: PathBuf,
+
+    /// Also write the estimated PSD beside its target to this CSV
+    /// (`n,left,right,target`: cycles/m and m^3).
+    #[arg(long, value_name = "PSD.csv")]
+    pub psd: Option<PathBuf>,
 }
 
 /// `bridgedyn vehicle`.

@@ -18,6 +18,7 @@ pub mod plot;
 pub mod response;
 pub mod statics;
 pub mod summary;
+pub mod surface;
 pub mod sweep;
 
 pub use error::{Error, exit};
@@ -32,5 +33,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Check(args) => commands::check::run(args, out),
         cli::Command::Plot(args) => commands::plot::run(args, out),
         cli::Command::Vehicle(args) => commands::vehicle::run(args, out),
+        cli::Command::Road(args) => commands::road::run(args, out),
     }
 }

@@ -3,6 +3,7 @@
 pub mod check;
 pub mod modes;
 pub mod plot;
+pub mod road;
 pub mod run;
 pub mod run_vehicle;
 pub mod statics;

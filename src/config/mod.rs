@@ -10,9 +10,11 @@ mod bridge;
 mod load;
 mod output;
 mod overrides;
+mod road;
 mod solver;
 mod vehicle;
 
+pub use road::{RoadBase, RoadConfig, TrackMode};
 pub use vehicle::{VehicleConfig, VehicleSpeed};
 
 use overrides::apply_override;
@@ -89,6 +91,7 @@ struct RawConfig {
     solver: Option<RawSolver>,
     sweep: Option<RawSweep>,
     vehicle: Option<vehicle::RawVehicle>,
+    road: Option<road::RawRoad>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -328,6 +331,11 @@ pub struct Scenario {
     pub solver: SolverConfig,
     /// `[vehicle]`: a multi-axle vehicle, exclusive of `[load]`.
     pub vehicle: Option<VehicleConfig>,
+    /// `[road]`: the surface under the wheels (absent: level).
+    pub road: Option<RoadConfig>,
+    /// The folder of the config file, against which `road.profile` is
+    /// resolved (none for a config given as text).
+    pub folder: Option<std::path::PathBuf>,
 }
 
 impl Scenario {
@@ -365,7 +373,9 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ConfigError> 
         path: shown.clone(),
         source,
     })?;
-    parse(&text, &shown, overrides)
+    let mut scenario = parse(&text, &shown, overrides)?;
+    scenario.folder = path.parent().map(std::path::Path::to_path_buf);
+    Ok(scenario)
 }
 
 /// Reads `path`, applies the overrides and validates only its `[vehicle]`.
@@ -567,6 +577,7 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         ));
     }
     let output = output::validate_output(raw.output.unwrap_or_default())?;
+    let road = raw.road.map(road::validate_road).transpose()?;
     let (load, vehicle) = match raw.vehicle {
         Some(section) => {
             let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
@@ -593,6 +604,8 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         output,
         solver,
         vehicle,
+        road,
+        folder: None,
     })
 }
 

@@ -23,6 +23,7 @@ pub mod generate;
 pub mod iso;
 pub mod random;
 pub mod sampled;
+pub mod spectrum;
 mod surface;
 
 pub use error::RoadError;
