@@ -582,16 +582,28 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
         Some(section) => {
             let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
             let mut load = vehicle::as_paper_load(&config);
-            if damping.ratio > 0.0 {
-                // The paper's crossing is undamped: the multi-axle one runs it.
+            if damping.ratio > 0.0 || road.as_ref().is_some_and(RoadConfig::is_rough) {
+                // The paper's crossing is undamped and smooth: the
+                // multi-axle one runs it.
                 load.vehicle = None;
             }
             (load, Some(config))
         }
-        None => (
-            load::validate_load(raw.load.unwrap_or_default(), &plate)?,
-            None,
-        ),
+        None => {
+            if road.as_ref().is_some_and(RoadConfig::is_rough) {
+                return Err(out_of_range(
+                    "road",
+                    "(set)",
+                    "the paper's crossing ([load]) runs on a smooth deck: give the vehicle \
+                     as a [vehicle] (for the paper's sprung mass, one body on one axle with \
+                     no unsprung mass) to cross a rough road",
+                ));
+            }
+            (
+                load::validate_load(raw.load.unwrap_or_default(), &plate)?,
+                None,
+            )
+        }
     };
     Ok(Scenario {
         title: raw.title,

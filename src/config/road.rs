@@ -79,6 +79,13 @@ pub struct RoadConfig {
     pub features: Vec<Feature>,
 }
 
+impl RoadConfig {
+    /// Whether the road is anything but level.
+    pub fn is_rough(&self) -> bool {
+        self.base != RoadBase::Flat || !self.features.is_empty()
+    }
+}
+
 /// `[road]`, every key range-checked.
 pub(super) fn validate_road(raw: RawRoad) -> Result<RoadConfig, ConfigError> {
     let waviness = raw.waviness.unwrap_or(2.0);

@@ -18,7 +18,7 @@ pub struct CrossingEnd {
 }
 
 /// Integrates `system` from rest (the bridge undeformed, the vehicle in its
-/// static equilibrium) with `tableau` and `control`, calling `observer`
+/// static equilibrium on the road under its wheels) with `tableau` and `control`, calling `observer`
 /// after every accepted step.
 pub fn integrate_crossing<const S: usize>(
     system: &MultiAxleSystem,
@@ -29,6 +29,7 @@ pub fn integrate_crossing<const S: usize>(
     let dimension = rkn::DampedSecondOrderSystem::dimension(system);
     let mut workspace = Workspace::new(dimension, S);
     let (mut q, mut v) = (vec![0.0; dimension], vec![0.0; dimension]);
+    q[system.modes()..].copy_from_slice(&system.initial);
     let mut accepted = 0;
     for (t0, t1, on) in system.segments() {
         let segment = Segment { system, on: &on };

@@ -34,6 +34,9 @@ pub struct WheelCoupling {
     /// axle's `sin k x, cos k x` by the angle-difference formula instead of
     /// a `sin_cos` per wheel and harmonic.
     pub rotation: Vec<(f64, f64)>,
+    /// The road track it reads: left (`+y` of the centre line), right, or
+    /// their mean on the centre line.
+    pub side: road::Side,
 }
 
 /// The coupled equations of one crossing.
@@ -65,6 +68,11 @@ pub struct MultiAxleSystem {
     pub span: f64,
     /// The vehicle's weight, N.
     pub weight: f64,
+    /// The road under the wheels (`[road]`, level without one).
+    pub surface: road::Surface,
+    /// The vehicle's coordinates at `t = 0`: its static equilibrium on the
+    /// road under its wheels, `K q₀ = −Σ_w e_w k_w h_w` (zero on a level road).
+    pub initial: Vec<f64>,
 }
 
 impl MultiAxleSystem {
@@ -119,8 +127,15 @@ impl MultiAxleSystem {
                         (c, s)
                     })
                     .collect(),
+                side: match wheel.offset {
+                    o if o > 0.0 => road::Side::Left,
+                    o if o < 0.0 => road::Side::Right,
+                    _ => road::Side::Mean,
+                },
             })
-            .collect();
+            .collect::<Vec<WheelCoupling>>();
+        let surface = crate::surface::build(scenario)?;
+        let initial = initial_state(&assembled, &wheels, &surface, config.start);
         let mass_inverse = assembled
             .mass
             .clone()
@@ -153,6 +168,8 @@ impl MultiAxleSystem {
             start: config.start,
             span: scenario.plate.span(),
             weight: assembled.weight,
+            surface,
+            initial,
         })
     }
 
@@ -224,13 +241,15 @@ impl MultiAxleSystem {
         let front = self.front_trig(t);
         let mut trig = Trig::empty();
         for ((wheel, force), &on) in self.wheels.iter().zip(out.iter_mut()).zip(on) {
-            let (r, rate) = if on {
-                trig.set_behind(&front, wheel, self.wheel_position(wheel, t));
+            let x = self.wheel_position(wheel, t);
+            let deck = if on {
+                trig.set_behind(&front, wheel, x);
                 self.deck_with(wheel, &trig, q, v)
             } else {
                 (0.0, 0.0)
             };
-            *force = self.contact_force(wheel, &q[n..], &v[n..], r, rate);
+            let (g, rate) = self.ground(wheel, x, deck);
+            *force = self.contact_force(wheel, &q[n..], &v[n..], g, rate);
         }
     }
 
@@ -238,9 +257,21 @@ impl MultiAxleSystem {
     pub fn contact_forces(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
         let n = self.modes();
         for (wheel, force) in self.wheels.iter().zip(out.iter_mut()) {
-            let (r, rate) = self.deck_under(wheel, t, q, v);
-            *force = self.contact_force(wheel, &q[n..], &v[n..], r, rate);
+            let deck = self.deck_under(wheel, t, q, v);
+            let (g, rate) = self.ground(wheel, self.wheel_position(wheel, t), deck);
+            *force = self.contact_force(wheel, &q[n..], &v[n..], g, rate);
         }
+    }
+
+    /// `(g, g')`: how far the ground under `wheel` at `x` has moved down,
+    /// and how fast, from the deck's `(r, r')` less the road's elevation
+    /// `h` (positive up) and its rate `v h'`.
+    fn ground(&self, wheel: &WheelCoupling, x: f64, (r, rate): (f64, f64)) -> (f64, f64) {
+        if self.surface.is_flat() {
+            return (r, rate);
+        }
+        let (h, slope) = self.surface.at(wheel.side, x);
+        (r - h, rate - self.speed * slope)
     }
 
     fn contact_force(
@@ -289,8 +320,10 @@ impl MultiAxleSystem {
     pub fn segments(&self) -> Vec<(f64, f64, Vec<bool>)> {
         let end = self.end_time();
         let mut times = vec![0.0, end];
+        // The road's kinks too: its features' ends, through the envelope.
+        let kinks = self.surface.kinks();
         for wheel in &self.wheels {
-            for x in [0.0, self.span] {
+            for &x in [0.0, self.span].iter().chain(&kinks) {
                 let t = (x + wheel.behind - self.start) / self.speed;
                 if t > 0.0 && t < end {
                     times.push(t);
@@ -334,21 +367,31 @@ impl MultiAxleSystem {
         Self::subtract_product(&self.stiffness, qv, force);
         let front = self.front_trig(t);
         let mut trig = Trig::empty();
+        let flat = self.surface.is_flat();
         for (w, (wheel, &on)) in self.wheels.iter().zip(on).enumerate() {
-            if !on {
+            let x = self.wheel_position(wheel, t);
+            if !on && flat {
                 if let Some(forces) = forces.as_deref_mut() {
                     forces[w] = self.contact_force(wheel, qv, vv, 0.0, 0.0);
                 }
                 continue;
             }
-            trig.set_behind(&front, wheel, self.wheel_position(wheel, t));
-            let (r, rate) = self.deck_with(wheel, &trig, q, v);
+            let deck = if on {
+                trig.set_behind(&front, wheel, x);
+                self.deck_with(wheel, &trig, q, v)
+            } else {
+                (0.0, 0.0)
+            };
+            let (g, rate) = self.ground(wheel, x, deck);
             for (f, e) in force.iter_mut().zip(&wheel.contact) {
-                *f += e * (wheel.stiffness * r + wheel.damping * rate);
+                *f += e * (wheel.stiffness * g + wheel.damping * rate);
             }
-            let contact = self.contact_force(wheel, qv, vv, r, rate);
+            let contact = self.contact_force(wheel, qv, vv, g, rate);
             if let Some(forces) = forces.as_deref_mut() {
                 forces[w] = contact;
+            }
+            if !on {
+                continue;
             }
             let modes = out[..n]
                 .iter_mut()
@@ -409,6 +452,35 @@ impl Trig {
             None => (k * self.x).sin_cos(),
         }
     }
+}
+
+/// The vehicle's static equilibrium on the road under its wheels at the
+/// start (a rigid road there: each wheel's ground is `g = −h`), solving
+/// `K q = Σ_w e_w k_w g_w` with the rigid-road `K`.
+fn initial_state(
+    assembled: &Vehicle,
+    wheels: &[WheelCoupling],
+    surface: &road::Surface,
+    start: f64,
+) -> Vec<f64> {
+    let n = assembled.dofs.len();
+    if surface.is_flat() {
+        return vec![0.0; n];
+    }
+    let mut load = nalgebra::DVector::zeros(n);
+    for wheel in wheels {
+        let (h, _) = surface.at(wheel.side, start - wheel.behind);
+        for (l, e) in load.iter_mut().zip(&wheel.contact) {
+            *l -= e * wheel.stiffness * h;
+        }
+    }
+    let solved = assembled
+        .stiffness
+        .clone()
+        .lu()
+        .solve(&load)
+        .expect("a vehicle that is not a mechanism has a regular stiffness");
+    solved.iter().copied().collect()
 }
 
 /// The largest number of vehicle coordinates the equations accept.

@@ -1,0 +1,88 @@
+//! Crossings of rough roads against independent facts: VBI-2D's public
+//! verification ramp on a 25 m beam, undamped and with suspension damping
+//! (the converged modal values 1.23774 and 1.22394, and VBI-2D's own
+//! 1.238 and 1.226 at its 1 ms Newmark step, whose error they carry); and
+//! a road raised uniformly, which changes nothing but the vehicle's height.
+
+mod common;
+
+use common::json_doc;
+use serde_json::Value;
+
+const RAMP: &str = "configs/verification/vbi2d-ramp.toml";
+const SMOOTH: &str = "configs/verification/vbi2d-smooth.toml";
+
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// DAF at midspan with its estimate, and the largest deflection.
+fn daf(args: &[&str]) -> (f64, f64, f64) {
+    let s = json_doc("run", args);
+    let p = &s["points"][0];
+    (
+        number(&p["afd_max"]),
+        number(&p["afd_max_error"]),
+        // The multi-axle summary gives {value, x, error}; the paper's a number.
+        number(
+            p["deflection_max"]
+                .get("value")
+                .unwrap_or(&p["deflection_max"]),
+        ),
+    )
+}
+
+/// The converged values to their five decimals' rounding, plus the run's
+/// own estimate; VBI-2D's to about 2e-3 (its Newmark step's error, first
+/// order in the damped case, whose damper it smears across the kinks).
+#[test]
+fn vbi2d_verification_ramp_is_reproduced() {
+    let (value, error, deflection) = daf(&[RAMP]);
+    eprintln!("ramp: DAF {value} ± {error:.1e}, max deflection {deflection:e} m");
+    assert!((value - 1.23774).abs() <= error + 5e-6, "{value} ± {error}");
+    assert!((value - 1.238).abs() <= 2e-3);
+    assert!(
+        (deflection / 4.67210e-4 - 1.0).abs() <= 2e-3,
+        "{deflection}"
+    );
+    let damped = [
+        RAMP,
+        "--set",
+        "vehicle.axle.0.suspension_damping=4e5",
+        "--set",
+        "solver.step=0.025",
+    ];
+    let (value, error, deflection) = daf(&damped);
+    eprintln!("ramp, damped: DAF {value} ± {error:.1e}, max deflection {deflection:e} m");
+    assert!((value - 1.22394).abs() <= error + 5e-6, "{value} ± {error}");
+    // 1.226 is rounded to three decimals: 2e-3 and its half unit.
+    assert!((value - 1.226).abs() <= 2.5e-3);
+    assert!(
+        (deflection / 4.62597e-4 - 1.0).abs() <= 2e-3,
+        "{deflection}"
+    );
+}
+
+/// A road raised 5 cm everywhere on the path (a step far behind the start)
+/// lifts the vehicle, which starts in equilibrium on it, and changes no
+/// force or response: the smooth case's numbers, through the multi-axle
+/// crossing, within both estimates.
+#[test]
+fn a_uniformly_raised_road_changes_nothing() {
+    let raised = [
+        SMOOTH,
+        "--set",
+        "road.feature=[{kind = \"step\", position = -1000.0, height = 0.05}]",
+    ];
+    let (value, error, deflection) = daf(&raised);
+    let (smooth, smooth_error, smooth_deflection) = daf(&[SMOOTH]);
+    assert!(
+        (value - smooth).abs() <= error + smooth_error,
+        "{value} {smooth}"
+    );
+    assert!((deflection - smooth_deflection).abs() <= 1e-5 * smooth_deflection);
+    let s = json_doc("run", &raised);
+    let axle = &s["axles"][0];
+    assert!((number(&axle["force_max"]) - 1.0).abs() < 0.05);
+    assert_eq!(s["integrator"], "RKN4", "the multi-axle crossing ran it");
+}
