@@ -86,3 +86,59 @@ fn a_uniformly_raised_road_changes_nothing() {
     assert!((number(&axle["force_max"]) - 1.0).abs() < 0.05);
     assert_eq!(s["integrator"], "RKN4", "the multi-axle crossing ran it");
 }
+
+/// On a class C road (coherent tracks 1.8 m apart, 0.24 m envelope), the
+/// full car from 10 m before the bridge at step 0.05: halving the step
+/// moves every factor and axle force by less than the two runs' estimates,
+/// and the road shakes every axle above its static load.
+#[test]
+fn a_rough_road_crossing_converges_within_its_estimate() {
+    let base = [
+        "configs/vehicles/full-car.toml",
+        "--set",
+        "road.class=\"C\"",
+        "--set",
+        "road.envelope=0.24",
+        "--set",
+        "vehicle.start=-10",
+        "--set",
+        "solver.step=0.05",
+    ];
+    // (At the default 0.1 the far edge's smallest deflection, a small uplift,
+    // estimates 2e-3 and exits 3.)
+    let coarse = json_doc("run", &base);
+    let finer = json_doc("run", &[&base[..], &["--set", "solver.step=0.025"]].concat());
+    for (c, f) in coarse["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(finer["points"].as_array().unwrap())
+    {
+        for key in ["afd_max", "afm_max"] {
+            let (a, b) = (number(&c[key]), number(&f[key]));
+            let allowed = number(&c[format!("{key}_error")]) + number(&f[format!("{key}_error")]);
+            eprintln!(
+                "y/b {}: {key} {a} and {b} at half the step (allowed {allowed:.1e})",
+                c["y"]
+            );
+            assert!(
+                (a - b).abs() <= allowed,
+                "{key}: {a} against {b}, allowed {allowed}"
+            );
+        }
+    }
+    for (c, f) in coarse["axles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(finer["axles"].as_array().unwrap())
+    {
+        let (a, b) = (number(&c["force_max"]), number(&f["force_max"]));
+        let allowed = number(&c["force_max_error"]) + number(&f["force_max_error"]);
+        assert!(
+            (a - b).abs() <= allowed,
+            "axle force {a} against {b}, allowed {allowed}"
+        );
+        assert!(a > 1.01, "a rough road shakes the axle: {a}");
+    }
+}

@@ -26,7 +26,8 @@
 //! 5. Envelopment, exactly: each harmonic times the moving average's gain
 //!    `sinc(π n_i ℓ)` ([`crate::envelope`]).
 //! 6. `r_j = Re Σ_i Z_i e^{2πi n_i x_j}`, by [`crate::fft`] on
-//!    `c_i = Z_i (−1)^i` (the grid's origin at `j = N/2`).
+//!    `c_i = Z_i (−1)^i` (the grid's origin at `j = N/2`), read between the
+//!    samples by their natural cubic spline ([`SampledTrack::spline`]).
 //!
 //! Over the whole grid the harmonics are orthogonal, so the mean square of
 //! each track's `r_j` is `Σ A_i²/2 = ∫ G_d dn` over the band (Parseval),
@@ -175,8 +176,8 @@ impl RandomRoad {
         let x0 = -((points / 2) as f64) * SPACING;
         let real = |v: Vec<(f64, f64)>| v.into_iter().map(|c| c.0).collect();
         Ok((
-            SampledTrack::evenly(x0, SPACING, real(left))?,
-            SampledTrack::evenly(x0, SPACING, real(right))?,
+            SampledTrack::spline(x0, SPACING, real(left))?,
+            SampledTrack::spline(x0, SPACING, real(right))?,
         ))
     }
 }

@@ -3,6 +3,16 @@
 //! is piecewise quadratic, `I(x) = I_k + (x − x_k)(z_k + (x − x_k) s_k/2)`
 //! with `s_k` the segment's slope, so `(I(x + ℓ/2) − I(x − ℓ/2))/ℓ` is the
 //! envelope at `x` without quadrature error.
+//!
+//! A generated track is instead interpolated by the natural cubic spline
+//! through its evenly spaced samples ([`SampledTrack::spline`]), so that its
+//! slope, which a tyre damper reads, is continuous: on `[x_k, x_k + Δx]`
+//! with `t = (x − x_k)/Δx`,
+//! `z = (1−t) z_k + t z_{k+1} + Δx²/6 [((1−t)³ − (1−t)) M_k + (t³ − t) M_{k+1}]`,
+//! where `M_{k−1} + 4M_k + M_{k+1} = 6(z_{k+1} − 2z_k + z_{k−1})/Δx²` and
+//! `M = 0` at the ends (e.g. C. de Boor, *A Practical Guide to Splines*,
+//! ch. IV). On 25 samples per wavelength it is within `(κΔx)⁴/384 ≈ 3·10⁻⁶`
+//! of a harmonic's amplitude.
 
 use crate::RoadError;
 
@@ -15,6 +25,8 @@ pub struct SampledTrack {
     prefix: Vec<f64>,
     /// `(x_0, Δx)` when the samples are evenly spaced (an index, not a search).
     uniform: Option<(f64, f64)>,
+    /// The spline's second derivatives `M_k`, when it is one.
+    curvature: Option<Vec<f64>>,
 }
 
 impl SampledTrack {
@@ -52,7 +64,17 @@ impl SampledTrack {
             z,
             prefix,
             uniform: None,
+            curvature: None,
         })
+    }
+
+    /// The natural cubic spline through `z` at `x_0 + k Δx` (at least three
+    /// samples). Its moving average is not offered: a generated track is
+    /// enveloped in its spectrum.
+    pub fn spline(x0: f64, dx: f64, z: Vec<f64>) -> Result<Self, RoadError> {
+        let mut track = Self::evenly(x0, dx, z)?;
+        track.curvature = Some(natural_curvature(&track.z, dx));
+        Ok(track)
     }
 
     /// Samples `z` at `x_0 + k Δx`.
@@ -88,7 +110,16 @@ impl SampledTrack {
         let (lo, hi) = self.range();
         let x = x.clamp(lo, hi);
         let k = self.segment(x);
-        self.z[k] + (x - self.x[k]) * self.slope_of(k)
+        let linear = self.z[k] + (x - self.x[k]) * self.slope_of(k);
+        match &self.curvature {
+            None => linear,
+            Some(m) => {
+                let h = self.x[k + 1] - self.x[k];
+                let t = (x - self.x[k]) / h;
+                let u = 1.0 - t;
+                linear + h * h / 6.0 * ((u * u * u - u) * m[k] + (t * t * t - t) * m[k + 1])
+            }
+        }
     }
 
     /// The slope at `x`, from the right at a sample.
@@ -97,7 +128,17 @@ impl SampledTrack {
         if x < lo || x > hi {
             return 0.0;
         }
-        self.slope_of(self.segment(x))
+        let k = self.segment(x);
+        match &self.curvature {
+            None => self.slope_of(k),
+            Some(m) => {
+                let h = self.x[k + 1] - self.x[k];
+                let t = (x - self.x[k]) / h;
+                let u = 1.0 - t;
+                self.slope_of(k)
+                    + h / 6.0 * (-(3.0 * u * u - 1.0) * m[k] + (3.0 * t * t - 1.0) * m[k + 1])
+            }
+        }
     }
 
     fn slope_of(&self, k: usize) -> f64 {
@@ -133,4 +174,30 @@ impl SampledTrack {
         }
         (self.at(x + 0.5 * length) - self.at(x - 0.5 * length)) / length
     }
+}
+
+/// The natural spline's `M_k` on an even grid, by the Thomas algorithm on
+/// `M_{k−1} + 4M_k + M_{k+1} = 6 Δ²z_k/Δx²`, `M_0 = M_{n−1} = 0`.
+fn natural_curvature(z: &[f64], dx: f64) -> Vec<f64> {
+    let n = z.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    let inner = n - 2;
+    let rhs: Vec<f64> = (1..n - 1)
+        .map(|k| 6.0 * (z[k + 1] - 2.0 * z[k] + z[k - 1]) / (dx * dx))
+        .collect();
+    let (mut c, mut d) = (vec![0.0; inner], vec![0.0; inner]);
+    for k in 0..inner {
+        let previous = if k == 0 { 0.0 } else { c[k - 1] };
+        let pivot = 4.0 - previous;
+        c[k] = 1.0 / pivot;
+        d[k] = (rhs[k] - if k == 0 { 0.0 } else { d[k - 1] }) / pivot;
+    }
+    for k in (0..inner).rev() {
+        let next = if k + 1 < inner { m[k + 2] } else { 0.0 };
+        m[k + 1] = d[k] - c[k] * next;
+    }
+    m
 }

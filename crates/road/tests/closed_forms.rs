@@ -151,3 +151,36 @@ fn features_and_their_envelopes_match_their_definitions() {
     assert!(Feature::new(FeatureKind::Ramp, p, 0.0, h).is_err());
     assert!(Feature::new(FeatureKind::Joint, p, 1.0, f64::NAN).is_err());
 }
+
+/// The natural spline through a sine's 1 cm samples, between the samples
+/// and away from the ends: its value within `(κΔx)⁴/384`-order of the sine
+/// and its slope continuous and close to the sine's.
+#[test]
+fn the_spline_of_a_sampled_sine_is_the_sine() {
+    let dx = 0.01;
+    for n in [0.5, 2.0, 4.0] {
+        let kappa = 2.0 * PI * n;
+        let z: Vec<f64> = (0..4000).map(|k| (kappa * k as f64 * dx).sin()).collect();
+        let track = SampledTrack::spline(0.0, dx, z).unwrap();
+        let (mut worst, mut worst_slope) = (0.0f64, 0.0f64);
+        for k in 500..3500 {
+            let x = (k as f64 + 0.37) * dx;
+            worst = worst.max((track.at(x) - (kappa * x).sin()).abs());
+            worst_slope =
+                worst_slope.max((track.slope(x) - kappa * (kappa * x).cos()).abs() / kappa);
+            // Continuous slope across a sample.
+            let at = k as f64 * dx;
+            let jump = track.slope(at + 1e-9) - track.slope(at - 1e-9);
+            assert!(
+                jump.abs() < 1e-5 * kappa,
+                "n {n}: slope jumps {jump} at {at}"
+            );
+        }
+        let bound = (kappa * dx).powi(4) / 384.0 * 5.0;
+        assert!(worst < bound, "n {n}: {worst} against {bound}");
+        assert!(
+            worst_slope < 10.0 * bound / (kappa * dx),
+            "n {n}: slope {worst_slope}"
+        );
+    }
+}
