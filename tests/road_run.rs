@@ -107,7 +107,10 @@ fn a_rough_road_crossing_converges_within_its_estimate() {
     // (At the default 0.1 the far edge's smallest deflection, a small uplift,
     // estimates 2e-3 and exits 3.)
     let coarse = json_doc("run", &base);
-    let finer = json_doc("run", &[&base[..], &["--set", "solver.step=0.025"]].concat());
+    let finer = json_doc(
+        "run",
+        &[&base[..], &["--set", "solver.step=0.025"]].concat(),
+    );
     for (c, f) in coarse["points"]
         .as_array()
         .unwrap()
@@ -141,4 +144,70 @@ fn a_rough_road_crossing_converges_within_its_estimate() {
         );
         assert!(a > 1.01, "a rough road shakes the axle: {a}");
     }
+}
+
+/// A study over seeds is a sweep: byte-identical for `--jobs` 1 and 2, and
+/// each row the single run of its seed.
+#[test]
+fn a_seed_study_is_its_single_runs_for_any_jobs() {
+    let dir = common::scratch_dir("road_run");
+    let args = |jobs: &str, out: &std::path::Path| -> Vec<String> {
+        [
+            "sweep",
+            "configs/vehicles/full-car.toml",
+            "--set",
+            "road.class=\"C\"",
+            "--set",
+            "road.envelope=0.24",
+            "--set",
+            "vehicle.start=-10",
+            "--set",
+            "solver.step=0.05",
+            "--grid",
+            "road.seed=1:4:1",
+            "--jobs",
+            jobs,
+            "-o",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let (one, two) = (dir.join("seeds-1.csv"), dir.join("seeds-2.csv"));
+    common::ok(
+        &args("1", &one)
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    common::ok(
+        &args("2", &two)
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    let text = std::fs::read_to_string(&one).unwrap();
+    assert_eq!(text, std::fs::read_to_string(&two).unwrap());
+    let single = json_doc(
+        "run",
+        &[
+            "configs/vehicles/full-car.toml",
+            "--set",
+            "road.class=\"C\"",
+            "--set",
+            "road.envelope=0.24",
+            "--set",
+            "vehicle.start=-10",
+            "--set",
+            "solver.step=0.05",
+            "--set",
+            "road.seed=3",
+        ],
+    );
+    let row = text
+        .lines()
+        .find(|r| r.starts_with("3,0.45,"))
+        .expect("seed 3's row");
+    let afm: f64 = row.split(',').nth(3).unwrap().parse().unwrap();
+    assert_eq!(afm, number(&single["points"][2]["afm_max"]), "{row}");
 }
