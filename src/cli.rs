@@ -111,7 +111,22 @@ pub enum Command {
     /// The road each wheel track sees, as CSV, and its estimated spectrum.
     #[command(long_about = ROAD_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
     Road(RoadArgs),
+    /// Statistics of a sweep over one key: a Monte Carlo study over road seeds.
+    #[command(long_about = STATS_ABOUT, after_help = EXIT_CODES)]
+    Stats(StatsArgs),
 }
+
+const STATS_ABOUT: &str = "Statistics of a sweep over one key: a Monte Carlo study over road seeds.
+
+Reads a sweep CSV (e.g. `sweep ... --grid road.seed=1:200:1 -o study.csv`)
+and groups its rows by every swept key but the one given with --over, and
+by y. Per group and per quantity (afd_max, afm_max, r_max, axle_force_max)
+it gives count, mean, std (the sample standard deviation, n - 1), min, p05,
+p50, p95 and max; quantiles interpolate linearly between order statistics
+(Hyndman and Fan's definition 7, as NumPy and R by default). Failed cases
+(status = error) and null factors are left out of the counts, with a note
+on stderr. -o writes CSV: the grouping keys by their dotted names, y, then
+<quantity>_<statistic> columns (e.g. afm_max_p95); --json prints JSON.";
 
 const ROAD_ABOUT: &str = "The road each wheel track sees, as CSV, and its estimated spectrum.
 
@@ -410,6 +425,28 @@ pub struct ConfigArgs {
     /// order after the file.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
+}
+
+/// `bridgedyn stats`.
+#[derive(Debug, Args)]
+pub struct StatsArgs {
+    /// The sweep CSV of the study.
+    #[arg(value_name = "STUDY.csv")]
+    pub study: PathBuf,
+
+    /// The swept key the statistics are over, e.g. road.seed.
+    #[arg(long, value_name = "KEY")]
+    pub over: String,
+
+    /// Write the statistics as CSV.
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+
+    /// Print them as JSON, `[{"keys": {KEY: value, "y": ...}, "statistics":
+    /// {QUANTITY: {"count", "mean", "std", "min", "p05", "p50", "p95",
+    /// "max"}}}]`.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `bridgedyn road`.

@@ -17,6 +17,7 @@ pub mod output;
 pub mod plot;
 pub mod response;
 pub mod statics;
+pub mod stats;
 pub mod summary;
 pub mod surface;
 pub mod sweep;
@@ -34,5 +35,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Plot(args) => commands::plot::run(args, out),
         cli::Command::Vehicle(args) => commands::vehicle::run(args, out),
         cli::Command::Road(args) => commands::road::run(args, out),
+        cli::Command::Stats(args) => commands::stats::run(args, out),
     }
 }

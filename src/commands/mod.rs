@@ -7,5 +7,6 @@ pub mod road;
 pub mod run;
 pub mod run_vehicle;
 pub mod statics;
+pub mod stats;
 pub mod sweep;
 pub mod vehicle;

@@ -39,7 +39,7 @@ pub const RESULT_COLUMNS: [&str; 19] = [
 
 /// A CSV field: quoted when it holds a comma, quote or line break; TOML
 /// string quotes dropped otherwise.
-fn field(v: &str) -> String {
+pub fn field(v: &str) -> String {
     if v.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", v.replace('"', "\"\""))
     } else {

@@ -1,0 +1,187 @@
+//! `bridgedyn stats`: the statistics of a sweep over one key (a Monte
+//! Carlo study over `road.seed`), per group of the other swept keys and
+//! `y`, for the amplification factors and forces ([`QUANTITIES`]), as CSV
+//! (`<quantity>_<statistic>` columns) and JSON. Failed cases and null
+//! factors are left out of the counts, with a note.
+
+use crate::Error;
+use crate::cli::StatsArgs;
+use crate::output::Transaction;
+use crate::stats::{STATISTICS, Statistics};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::Write;
+
+/// The quantities summarised.
+pub const QUANTITIES: [&str; 4] = ["afd_max", "afm_max", "r_max", "axle_force_max"];
+
+/// One group: its key values, as the study wrote them, and each quantity's
+/// statistics.
+#[derive(Debug, Clone, Serialize)]
+pub struct Group {
+    /// The grouping keys' values (the swept keys but the one summarised
+    /// over, then `y`).
+    pub keys: BTreeMap<String, String>,
+    /// Per quantity.
+    pub statistics: BTreeMap<String, Statistics>,
+}
+
+/// The study read: the columns that group, and per group the samples.
+struct Study {
+    group_keys: Vec<String>,
+    groups: Vec<(Vec<String>, Vec<Vec<f64>>)>,
+    failed: usize,
+}
+
+fn bad(path: &str, message: String) -> Error {
+    Error::Usage(format!("{path}: {message}"))
+}
+
+/// Reads `path`, grouping its rows by every swept key but `over`, and `y`.
+fn read_study(path: &std::path::Path, over: &str) -> Result<Study, Error> {
+    let shown = path.display().to_string();
+    let mut reader = csv::Reader::from_path(path).map_err(|e| bad(&shown, e.to_string()))?;
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| bad(&shown, e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let y = header.iter().position(|h| h == "y").ok_or_else(|| {
+        bad(
+            &shown,
+            "has no `y` column: it is not a bridgedyn sweep CSV".into(),
+        )
+    })?;
+    let swept = &header[..y];
+    let Some(over_at) = swept.iter().position(|k| k == over) else {
+        return Err(bad(
+            &shown,
+            format!(
+                "--over {over}: not a swept key of this study (its keys: {})",
+                swept.join(", ")
+            ),
+        ));
+    };
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| bad(&shown, format!("has no `{name}` column")))
+    };
+    let status = column("status")?;
+    let quantity_columns: Vec<usize> = QUANTITIES
+        .iter()
+        .map(|q| column(q))
+        .collect::<Result<_, _>>()?;
+    let grouping: Vec<usize> = (0..=y).filter(|&k| k != over_at).collect();
+    let mut study = Study {
+        group_keys: grouping.iter().map(|&k| header[k].clone()).collect(),
+        groups: Vec::new(),
+        failed: 0,
+    };
+    let mut index: BTreeMap<Vec<String>, usize> = BTreeMap::new();
+    for (line, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| bad(&shown, e.to_string()))?;
+        if record.get(status) != Some("ok") {
+            study.failed += 1;
+            continue;
+        }
+        let key: Vec<String> = grouping.iter().map(|&k| record[k].to_string()).collect();
+        let slot = *index.entry(key.clone()).or_insert_with(|| {
+            study.groups.push((key, vec![Vec::new(); QUANTITIES.len()]));
+            study.groups.len() - 1
+        });
+        for (samples, &c) in study.groups[slot].1.iter_mut().zip(&quantity_columns) {
+            let cell = &record[c];
+            if cell.is_empty() {
+                continue;
+            }
+            let value: f64 = cell.parse().map_err(|_| {
+                bad(
+                    &shown,
+                    format!(
+                        "row {}: `{cell}` in {} is not a number",
+                        line + 2,
+                        header[c]
+                    ),
+                )
+            })?;
+            samples.push(value);
+        }
+    }
+    Ok(study)
+}
+
+/// Runs `bridgedyn stats`.
+pub fn run(args: &StatsArgs, out: &mut impl Write) -> Result<(), Error> {
+    let study = read_study(&args.study, &args.over)?;
+    let groups: Vec<Group> = study
+        .groups
+        .iter()
+        .map(|(key, samples)| Group {
+            keys: study
+                .group_keys
+                .iter()
+                .cloned()
+                .zip(key.iter().cloned())
+                .collect(),
+            statistics: QUANTITIES
+                .iter()
+                .zip(samples)
+                .map(|(q, s)| (q.to_string(), Statistics::of(s)))
+                .collect(),
+        })
+        .collect();
+    if study.failed > 0 {
+        eprintln!(
+            "note: {} rows of failed cases are left out of the statistics (status = error)",
+            study.failed
+        );
+    }
+    let mut outputs = Transaction::new([&args.study]);
+    let mut file = args
+        .output
+        .as_deref()
+        .map(|p| outputs.add("-o", p))
+        .transpose()?;
+    if let Some(file) = &mut file {
+        file.write_with(|w| write_csv(w, &study, &groups))?;
+    }
+    outputs.commit(file)?;
+    let write_error = |source| Error::Output {
+        what: "standard output".into(),
+        source,
+    };
+    if args.json {
+        let text = serde_json::to_string_pretty(&groups).expect("statistics serialise");
+        writeln!(out, "{text}").map_err(write_error)
+    } else {
+        writeln!(
+            out,
+            "{} groups over {} ({} rows left out as failed)",
+            groups.len(),
+            args.over,
+            study.failed
+        )
+        .map_err(write_error)
+    }
+}
+
+fn write_csv(w: &mut dyn Write, study: &Study, groups: &[Group]) -> std::io::Result<()> {
+    let mut header: Vec<String> = study.group_keys.clone();
+    for q in QUANTITIES {
+        header.extend(STATISTICS.iter().map(|s| format!("{q}_{s}")));
+    }
+    writeln!(w, "{}", header.join(","))?;
+    for ((key, _), group) in study.groups.iter().zip(groups) {
+        let mut cells: Vec<String> = key.iter().map(|k| crate::output::csv::field(k)).collect();
+        for q in QUANTITIES {
+            for value in group.statistics[q].values() {
+                cells.push(value.map_or(String::new(), |v| v.to_string()));
+            }
+        }
+        writeln!(w, "{}", cells.join(","))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! `bridgedyn stats` against statistics computed another way: Python's
+//! standard library on the same rows (`tests/stats_check.py`), for a study
+//! over road seeds crossed with speeds; and refusals that name the key.
+
+mod common;
+
+use common::{bridgedyn, ok, scratch_dir};
+use std::path::PathBuf;
+
+#[test]
+fn statistics_match_pythons_on_the_same_rows() {
+    let dir = scratch_dir("cli_stats");
+    let (study, stats) = (dir.join("study.csv"), dir.join("stats.csv"));
+    ok(&[
+        "sweep",
+        "configs/vehicles/full-car.toml",
+        "--set",
+        "road.class=\"C\"",
+        "--set",
+        "road.envelope=0.24",
+        "--set",
+        "vehicle.start=-10",
+        "--set",
+        "solver.step=0.05",
+        "--grid",
+        "vehicle.speed=15,20",
+        "--grid",
+        "road.seed=1:12:1",
+        "-o",
+        study.to_str().unwrap(),
+    ]);
+    let printed = ok(&[
+        "stats",
+        study.to_str().unwrap(),
+        "--over",
+        "road.seed",
+        "-o",
+        stats.to_str().unwrap(),
+    ]);
+    assert!(printed.contains("6 groups over road.seed"), "{printed}");
+    let header = std::fs::read_to_string(&stats).unwrap();
+    assert!(header.starts_with("vehicle.speed,y,afd_max_count,afd_max_mean,afd_max_std,afd_max_min,afd_max_p05,afd_max_p50,afd_max_p95,afd_max_max,afm_max_count"));
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/stats_check.py");
+    let out = common::python()
+        .arg(script)
+        .arg(&study)
+        .arg("road.seed")
+        .arg(&stats)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_str(&ok(&[
+        "stats",
+        study.to_str().unwrap(),
+        "--over",
+        "road.seed",
+        "--json",
+    ]))
+    .unwrap();
+    assert_eq!(json.as_array().unwrap().len(), 6);
+    assert_eq!(json[0]["statistics"]["afm_max"]["count"], 12);
+}
+
+#[test]
+fn a_key_that_was_not_swept_is_refused() {
+    let dir = scratch_dir("cli_stats");
+    let study = dir.join("tiny.csv");
+    std::fs::write(
+        &study,
+        "road.seed,y,afd_max,afm_max,r_max,axle_force_max,status,error\n1,0,1.1,1.2,1.0,1.0,ok,\n",
+    )
+    .unwrap();
+    let out = bridgedyn()
+        .args(["stats", study.to_str().unwrap(), "--over", "vehicle.speed"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--over vehicle.speed") && err.contains("road.seed"),
+        "{err}"
+    );
+    let no_y = dir.join("no-y.csv");
+    std::fs::write(&no_y, "a,b\n1,2\n").unwrap();
+    let out = bridgedyn()
+        .args(["stats", no_y.to_str().unwrap(), "--over", "a"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no `y` column"));
+}
