@@ -114,7 +114,22 @@ pub enum Command {
     /// Statistics of a sweep over one key: a Monte Carlo study over road seeds.
     #[command(long_about = STATS_ABOUT, after_help = EXIT_CODES)]
     Stats(StatsArgs),
+    /// Design codes' dynamic allowances (1 + IM) for the bridge's span and frequency.
+    #[command(long_about = ALLOWANCES_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
+    Allowances(AllowancesArgs),
 }
+
+const ALLOWANCES_ABOUT: &str =
+    "Design codes' dynamic allowances (1 + IM) for the bridge's span and frequency.
+
+Prints the bridge's span and first flexural frequency (p11 / 2 pi, Hz), then
+the allowance 1 + IM of each design code whose formula could be confirmed
+from a source, with its clause and what it applies to: AASHTO LRFD art.
+3.6.2.1 (1.33; 1.15 fatigue; 1.75 deck joints), AASHTO Standard
+Specifications art. 3.8.2.1 (1 + 15.24/(L + 38.1) <= 1.30, L the span in m)
+and JTG D60-2004 4.3.2 (1 + mu(f)). The codes left out are named. Each
+allowance belongs to its code's own load model: beside a computed AF it is
+indicative, not a design check.";
 
 const STATS_ABOUT: &str = "Statistics of a sweep over one key: a Monte Carlo study over road seeds.
 
@@ -425,6 +440,18 @@ pub struct ConfigArgs {
     /// order after the file.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
+}
+
+/// `bridgedyn allowances`.
+#[derive(Debug, Args)]
+pub struct AllowancesArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Print JSON, `{"span", "first_flexural_frequency_hz", "allowances":
+    /// [{"code", "applies_to", "factor"}], "left_out": [...], "note"}`.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `bridgedyn stats`.

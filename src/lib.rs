@@ -6,6 +6,7 @@
 //! later modules) the Runge-Kutta-Nyström integration. The binary is a thin shell around
 //! [`run`].
 
+pub mod allowances;
 pub mod bridge;
 pub mod cli;
 pub mod commands;
@@ -36,5 +37,6 @@ pub fn run(cli: &cli::Cli, out: &mut impl std::io::Write) -> Result<(), Error> {
         cli::Command::Vehicle(args) => commands::vehicle::run(args, out),
         cli::Command::Road(args) => commands::road::run(args, out),
         cli::Command::Stats(args) => commands::stats::run(args, out),
+        cli::Command::Allowances(args) => commands::allowances::run(args, out),
     }
 }

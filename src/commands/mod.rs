@@ -1,5 +1,6 @@
 //! One module per verb.
 
+pub mod allowances;
 pub mod check;
 pub mod modes;
 pub mod plot;
