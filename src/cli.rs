@@ -421,6 +421,11 @@ pub struct PlotArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
 
+    /// For a stats CSV: the config whose bridge gives the codes'
+    /// allowances, drawn as lines (without one, AASHTO LRFD's 1.33 only).
+    #[arg(long, value_name = "CONFIG")]
+    pub bridge: Option<PathBuf>,
+
     /// Worker threads for config inputs that sweep, from 1 to the number of
     /// cores available (default: all of them); a larger N is capped there,
     /// with a note on stderr.

@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{bridgedyn, ok, scratch_dir, succeeded};
+use common::{bridgedyn, json_doc, ok, scratch_dir, succeeded};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -1118,4 +1118,93 @@ fn shipped_figures_are_the_rendered_paper_set() {
             "docs/figures/{name} is stale: rerun `cargo run --release -- plot configs/paper/*.toml -o docs/figures`"
         );
     }
+}
+
+/// A `stats` CSV: the mean, p05 and p95 of AFM (then AFD) against the swept
+/// key, each line drawn where its CSV column puts it, and the truck
+/// allowances of `bridgedyn allowances` for `--bridge` as level lines
+/// across the range (not the fatigue or deck-joint ones).
+#[test]
+fn a_stats_figure_draws_its_columns_and_the_allowances() {
+    let (csv, svg) = (scratch("stats.csv"), scratch("stats.svg"));
+    let mut text = String::from("vehicle.speed,y");
+    for q in ["afd_max", "afm_max", "r_max", "axle_force_max"] {
+        for s in ["count", "mean", "std", "min", "p05", "p50", "p95", "max"] {
+            text.push_str(&format!(",{q}_{s}"));
+        }
+    }
+    text.push('\n');
+    let rows = [(10.0, 1.10, 1.20), (20.0, 1.30, 1.45), (30.0, 1.25, 1.35)];
+    for (v, d, m) in rows {
+        let stats = |mean: f64| {
+            format!(
+                "3,{mean},0.1,{},{},{mean},{},{}",
+                mean - 0.1,
+                mean - 0.09,
+                mean + 0.09,
+                mean + 0.1
+            )
+        };
+        text.push_str(&format!(
+            "{v},0,{},{},{},{}\n",
+            stats(d),
+            stats(m),
+            stats(1.0),
+            stats(1.0)
+        ));
+    }
+    std::fs::write(&csv, &text).unwrap();
+    let bridge = "configs/vehicles/tractor-semitrailer.toml";
+    ok(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+        "--bridge",
+        bridge,
+    ]);
+    let allowances = json_doc("allowances", &[bridge]);
+    let levels: Vec<f64> = allowances["allowances"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| {
+            let applies = a["applies_to"].as_str().unwrap();
+            !applies.contains("fatigue and fracture") && !applies.starts_with("deck joints")
+        })
+        .map(|a| a["factor"].as_f64().unwrap())
+        .collect();
+    assert_eq!(levels.len(), 3);
+    let panel = |mean: &dyn Fn(usize) -> f64| -> Vec<Curve> {
+        let mut curves: Vec<Curve> = [0.0, -0.09, 0.09]
+            .iter()
+            .map(|shift| {
+                rows.iter()
+                    .enumerate()
+                    .map(|(k, r)| (r.0, mean(k) + shift))
+                    .collect()
+            })
+            .collect();
+        curves.extend(levels.iter().map(|&f| vec![(10.0, f), (30.0, f)]));
+        curves
+    };
+    let (lines, texts) = lines_of(&svg);
+    assert_figure(
+        &svg,
+        &lines,
+        &[panel(&|k| rows[k].2), panel(&|k| rows[k].1)],
+    );
+    for label in [
+        "mean, y/b 0",
+        "p05, y/b 0",
+        "p95, y/b 0",
+        "AASHTO LRFD 1.330",
+    ] {
+        assert!(texts.iter().any(|t| t == label), "no text `{label}`");
+    }
+    // Without a bridge, only AASHTO LRFD's, which do not depend on it.
+    let alone = scratch("stats-alone.svg");
+    ok(&["plot", csv.to_str().unwrap(), "-o", alone.to_str().unwrap()]);
+    let (lines, _) = lines_of(&alone);
+    assert_eq!(lines.len(), 2 * (3 + 1));
 }

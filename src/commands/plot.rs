@@ -182,6 +182,9 @@ fn figure_of(input: &Path, args: &PlotArgs, jobs: usize) -> Result<Figure, Error
     match kind {
         InputKind::SweepCsv => {
             let text = std::fs::read_to_string(input).map_err(read_error)?;
+            if crate::plot::stats::is_stats_header(&text) {
+                return stats_figure(&text, &origin, args, &default_title());
+            }
             let table = SweepTable::parse(&text, &origin)?;
             Ok(spectrum::figure(
                 &table,
@@ -247,4 +250,38 @@ fn no_axis_key(args: &PlotArgs, origin: &str) -> Result<(), Error> {
         ))),
         None => Ok(()),
     }
+}
+
+/// A `stats` CSV's figure, with the allowances of `--bridge`'s bridge (only
+/// AASHTO LRFD's, which do not depend on the bridge, without one).
+fn stats_figure(text: &str, origin: &str, args: &PlotArgs, title: &str) -> Result<Figure, Error> {
+    let table = crate::plot::stats::StatsTable::parse(text, origin)?;
+    let allowances = match &args.bridge {
+        Some(config) => {
+            let scenario = crate::config::load(config, &[])?;
+            let basis = crate::bridge::ModalBasis::build(&scenario)?;
+            let f = basis.fundamental / (2.0 * std::f64::consts::PI);
+            crate::allowances::allowances(scenario.plate.span(), f)
+        }
+        // AASHTO LRFD's do not depend on the bridge.
+        None => crate::allowances::allowances(1.0, 1.0)
+            .into_iter()
+            .filter(|a| a.code.starts_with("AASHTO LRFD"))
+            .collect(),
+    };
+    // The main (truck) allowances: not the fatigue or deck-joint ones.
+    let main: Vec<_> = allowances
+        .into_iter()
+        .filter(|a| {
+            !a.applies_to.contains("fatigue and fracture")
+                && !a.applies_to.starts_with("deck joints")
+        })
+        .collect();
+    Ok(crate::plot::stats::figure(
+        &table,
+        args.x_key.as_deref(),
+        title,
+        origin,
+        &main,
+    )?)
 }

@@ -4,6 +4,8 @@
 //!   against a swept key, from a `sweep` CSV ([`spectrum`]).
 //! - Transverse distributions (Figs. 17–18): the same against y/b, when only
 //!   the output points vary ([`spectrum`]).
+//! - Monte Carlo statistics: the mean and p05–p95 of AF against a swept
+//!   key, from a `stats` CSV, with the codes' allowances ([`stats`]).
 //! - History curves (Figs. 10–16): R/(Mg) = 1 − z̈/g and AFD, AFM against the
 //!   load position x/a, from a `run` MCAP ([`history`]).
 //!
@@ -13,6 +15,7 @@
 pub mod history;
 pub mod png;
 pub mod spectrum;
+pub mod stats;
 pub mod svg;
 
 /// A figure: a title over a grid of panels.
