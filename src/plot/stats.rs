@@ -7,6 +7,10 @@
 use super::{Figure, Panel, PlotError, Series, quantity_label, value_label};
 use crate::allowances::Allowance;
 
+/// One row of a `stats` CSV: the grouping keys' values, and each statistic
+/// by its column's name (`None` where empty).
+pub type StatsRow = (Vec<String>, std::collections::BTreeMap<String, Option<f64>>);
+
 /// A `stats` CSV: its grouping keys and, per row, their values and the
 /// statistics by column name.
 #[derive(Debug, Clone)]
@@ -14,7 +18,7 @@ pub struct StatsTable {
     /// The grouping keys, `y` last.
     pub keys: Vec<String>,
     /// Per row: the keys' values and every statistic's column.
-    pub rows: Vec<(Vec<String>, std::collections::BTreeMap<String, Option<f64>>)>,
+    pub rows: Vec<StatsRow>,
 }
 
 /// Whether a CSV header is a `stats` CSV's.
