@@ -211,3 +211,80 @@ fn a_seed_study_is_its_single_runs_for_any_jobs() {
     let afm: f64 = row.split(',').nth(3).unwrap().parse().unwrap();
     assert_eq!(afm, number(&single["points"][2]["afm_max"]), "{row}");
 }
+
+/// A generated road written by `bridgedyn road` (unenveloped) and read
+/// back as `road.profile` with the same 0.24 m envelope gives the generated
+/// road's run, within both runs' estimates and 2e-4 of each factor for the
+/// two envelopes' difference. The generated road is enveloped
+/// in its spectrum and read by its spline; the measured one is the exact
+/// moving average of its linear interpolant, which also makes its slope
+/// continuous. (Read back unenveloped, the linear interpolant's kinks every
+/// 1 cm make the tyre damper's force jump, and the run exits 3.) The file is
+/// written for a 21 m span from 21 m out, so that it covers the 20 m
+/// crossing's path and envelope: a seed's road does not depend on the path.
+#[test]
+fn a_written_road_read_back_gives_the_same_run() {
+    let dir = common::scratch_dir("road_run");
+    let profile = dir.join("class-b.csv");
+    let semi = "configs/vehicles/tractor-semitrailer.toml";
+    let common_keys = ["--set", "vehicle.start=-20", "--set", "solver.step=0.05"];
+    common::ok(&[
+        "road",
+        semi,
+        "--set",
+        "road.class=\"B\"",
+        "--set",
+        "vehicle.start=-21",
+        "--set",
+        "bridge.span=21.0",
+        "-o",
+        profile.to_str().unwrap(),
+    ]);
+    let config = dir.join("measured.toml");
+    let text = std::fs::read_to_string(semi).unwrap();
+    std::fs::write(
+        &config,
+        format!("{text}\n[road]\nprofile = \"class-b.csv\"\nenvelope = 0.24\n"),
+    )
+    .unwrap();
+    let measured = json_doc(
+        "run",
+        &[&[config.to_str().unwrap()], &common_keys[..]].concat(),
+    );
+    let generated = json_doc(
+        "run",
+        &[
+            &[
+                semi,
+                "--set",
+                "road.class=\"B\"",
+                "--set",
+                "road.envelope=0.24",
+            ],
+            &common_keys[..],
+        ]
+        .concat(),
+    );
+    for (a, b) in generated["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(measured["points"].as_array().unwrap())
+    {
+        for key in ["afd_max", "afm_max"] {
+            let (x, y) = (number(&a[key]), number(&b[key]));
+            let allowed = number(&a[format!("{key}_error")]) + number(&b[format!("{key}_error")]);
+            eprintln!(
+                "{key} at y/b {}: generated {x}, read back {y}, allowed {allowed:.1e}",
+                a["y"]
+            );
+            // The two envelopes differ by 1.3e-4 of the profile's rms
+            // (`crates/road/tests/statistics.rs`): the runs' factors by
+            // about as much of theirs.
+            assert!(
+                (x - y).abs() <= allowed + 2e-4 * x,
+                "{key}: {x} against {y}"
+            );
+        }
+    }
+}
