@@ -16,6 +16,31 @@ fn number(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
+/// Asserts that every point's AFD and AFM in summaries `a` and `b` agree
+/// within their two estimates plus `relative` of the factor; `what` names
+/// the comparison in messages.
+fn assert_factors_agree(a: &Value, b: &Value, relative: f64, what: &str) {
+    for (p, q) in a["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(b["points"].as_array().unwrap())
+    {
+        for key in ["afd_max", "afm_max"] {
+            let (x, y) = (number(&p[key]), number(&q[key]));
+            let allowed = number(&p[format!("{key}_error")]) + number(&q[format!("{key}_error")]);
+            eprintln!(
+                "{what}: {key} at y/b {}: {x} and {y} (allowed {allowed:.1e})",
+                p["y"]
+            );
+            assert!(
+                (x - y).abs() <= allowed + relative * x,
+                "{what}: {key}: {x} against {y}"
+            );
+        }
+    }
+}
+
 /// DAF at midspan with its estimate, and the largest deflection.
 fn daf(args: &[&str]) -> (f64, f64, f64) {
     let s = json_doc("run", args);
@@ -111,25 +136,7 @@ fn a_rough_road_crossing_converges_within_its_estimate() {
         "run",
         &[&base[..], &["--set", "solver.step=0.025"]].concat(),
     );
-    for (c, f) in coarse["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(finer["points"].as_array().unwrap())
-    {
-        for key in ["afd_max", "afm_max"] {
-            let (a, b) = (number(&c[key]), number(&f[key]));
-            let allowed = number(&c[format!("{key}_error")]) + number(&f[format!("{key}_error")]);
-            eprintln!(
-                "y/b {}: {key} {a} and {b} at half the step (allowed {allowed:.1e})",
-                c["y"]
-            );
-            assert!(
-                (a - b).abs() <= allowed,
-                "{key}: {a} against {b}, allowed {allowed}"
-            );
-        }
-    }
+    assert_factors_agree(&coarse, &finer, 0.0, "half the step");
     for (c, f) in coarse["axles"]
         .as_array()
         .unwrap()
@@ -265,26 +272,8 @@ fn a_written_road_read_back_gives_the_same_run() {
         ]
         .concat(),
     );
-    for (a, b) in generated["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(measured["points"].as_array().unwrap())
-    {
-        for key in ["afd_max", "afm_max"] {
-            let (x, y) = (number(&a[key]), number(&b[key]));
-            let allowed = number(&a[format!("{key}_error")]) + number(&b[format!("{key}_error")]);
-            eprintln!(
-                "{key} at y/b {}: generated {x}, read back {y}, allowed {allowed:.1e}",
-                a["y"]
-            );
-            // The two envelopes differ by 1.3e-4 of the profile's rms
-            // (`crates/road/tests/statistics.rs`): the runs' factors by
-            // about as much of theirs.
-            assert!(
-                (x - y).abs() <= allowed + 2e-4 * x,
-                "{key}: {x} against {y}"
-            );
-        }
-    }
+    // The two envelopes differ by 1.3e-4 of the profile's rms
+    // (`crates/road/tests/statistics.rs`): the runs' factors by about as
+    // much of theirs.
+    assert_factors_agree(&generated, &measured, 2e-4, "read back");
 }

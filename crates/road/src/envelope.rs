@@ -17,3 +17,26 @@ pub fn gain(n: f64, length: f64) -> f64 {
         libm::sin(u) / u
     }
 }
+
+/// The moving average at `x` of a track whose elevation is `z` and whose
+/// antiderivative is `integral`: `(I(x + ℓ/2) − I(x − ℓ/2))/ℓ`, or `z(x)`
+/// at `ℓ = 0`.
+pub fn average(x: f64, length: f64, z: impl Fn(f64) -> f64, integral: impl Fn(f64) -> f64) -> f64 {
+    if length == 0.0 {
+        return z(x);
+    }
+    (integral(x + 0.5 * length) - integral(x - 0.5 * length)) / length
+}
+
+/// Its slope: `(z(x + ℓ/2) − z(x − ℓ/2))/ℓ`, or `slope(x)` at `ℓ = 0`.
+pub fn average_slope(
+    x: f64,
+    length: f64,
+    z: impl Fn(f64) -> f64,
+    slope: impl Fn(f64) -> f64,
+) -> f64 {
+    if length == 0.0 {
+        return slope(x);
+    }
+    (z(x + 0.5 * length) - z(x - 0.5 * length)) / length
+}

@@ -161,18 +161,12 @@ impl SampledTrack {
 
     /// The elevation through a moving average of `length`.
     pub fn enveloped(&self, x: f64, length: f64) -> f64 {
-        if length == 0.0 {
-            return self.at(x);
-        }
-        (self.integral(x + 0.5 * length) - self.integral(x - 0.5 * length)) / length
+        crate::envelope::average(x, length, |x| self.at(x), |x| self.integral(x))
     }
 
     /// Its slope.
     pub fn enveloped_slope(&self, x: f64, length: f64) -> f64 {
-        if length == 0.0 {
-            return self.slope(x);
-        }
-        (self.at(x + 0.5 * length) - self.at(x - 0.5 * length)) / length
+        crate::envelope::average_slope(x, length, |x| self.at(x), |x| self.slope(x))
     }
 }
 
