@@ -83,12 +83,12 @@ pub fn build(scenario: &Scenario) -> Result<Surface, Error> {
             (Track::Measured(l), Track::Measured(r))
         }
     };
-    Ok(Surface {
+    Ok(Surface::new(
         left,
         right,
-        features: config.features.clone(),
-        envelope: config.envelope,
-    })
+        config.features.clone(),
+        config.envelope,
+    ))
 }
 
 fn road_error(e: ::road::RoadError) -> Error {

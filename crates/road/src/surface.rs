@@ -46,6 +46,8 @@ pub struct Surface {
     pub right: Track,
     /// Added to both.
     pub features: Vec<Feature>,
+    /// Whether the two tracks are one profile ([`Surface::new`] finds out).
+    identical: bool,
     /// `ℓ`, m.
     pub envelope: f64,
 }
@@ -53,11 +55,19 @@ pub struct Surface {
 impl Surface {
     /// A level road.
     pub fn flat() -> Self {
+        Self::new(Track::Flat, Track::Flat, Vec::new(), 0.0)
+    }
+
+    /// The road of two tracks with `features` on both, seen through a
+    /// moving average of `envelope` m.
+    pub fn new(left: Track, right: Track, features: Vec<Feature>, envelope: f64) -> Self {
+        let identical = left == right;
         Self {
-            left: Track::Flat,
-            right: Track::Flat,
-            features: Vec::new(),
-            envelope: 0.0,
+            left,
+            right,
+            features,
+            envelope,
+            identical,
         }
     }
 
@@ -71,6 +81,8 @@ impl Surface {
         let base = match side {
             Side::Left => self.left.at(x, self.envelope),
             Side::Right => self.right.at(x, self.envelope),
+            // Identical tracks (a planar vehicle's, or `identical`) are read once.
+            Side::Mean if self.identical => self.left.at(x, self.envelope),
             Side::Mean => {
                 let (l, r) = (
                     self.left.at(x, self.envelope),
