@@ -46,7 +46,8 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            step: RKN4 step as a fraction of the shortest period of bridge,
            vehicle and load passage (default 0.1, (0, 1]; refused when
            h·omega exceeds 1 for the coupled system); or tolerance for the
-           adaptive RKN6(4) pair ([1e-14, 1e-2]; a --set of either replaces
+           adaptive RKN6(4) pair (Dormand-Prince 5(4) for a damped
+           multi-axle crossing; [1e-14, 1e-2]; a --set of either replaces
            the other); max_error: the largest relative error estimate a run
            may report (default 1e-3, (0, 1])
   [sweep]  grid: KEY=SPEC strings used when no --grid is given
@@ -68,7 +69,20 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            required), suspension_damping (N s/m, default 0), tyre_stiffness
            (N/m, required with an unsprung mass), tyre_damping (default 0),
            anti_roll_stiffness (N m/rad, default 0); --set reaches an entry
-           by index: vehicle.axle.1.track=1.8";
+           by index: vehicle.axle.1.track=1.8
+  [road]   (a [vehicle] on a road not level takes the multi-axle crossing;
+           [load] refuses one) class \"A\" to \"H\" (ISO 8608, Gd(n0)
+           at the class's geometric mean, n0 = 0.1 cycles/m) or psd Gd(n0)
+           (m^3, > 0) or profile (CSV x,left[,right] in m, relative to the
+           config's folder, covering the whole path); waviness w (default
+           2, (0, 5]); band [n_min, n_max] cycles/m (default [0.01, 4]);
+           seed (default 1, 0 to 2^63 - 1); tracks \"coherent\" (default,
+           Lohe-Zehelein, the largest axle track apart), \"identical\" or
+           \"independent\"; envelope: the tyre's moving-average length (m,
+           default 0, [0, 2]; 0.24 in VBI-2D)
+  [[road.feature]] kind \"ramp\", \"step\", \"cosine-bump\" or
+           \"joint\"; position (m, bridge coordinates), length (m, > 0 but
+           for a step), height (m, positive up, |height| <= 1)";
 
 /// The config keys and the exit codes, for `--help`.
 fn concat_help() -> String {
