@@ -5,7 +5,6 @@
 mod common;
 
 use common::{bridgedyn, ok, scratch_dir};
-use std::path::PathBuf;
 
 #[test]
 fn statistics_match_pythons_on_the_same_rows() {
@@ -40,19 +39,9 @@ fn statistics_match_pythons_on_the_same_rows() {
     assert!(printed.contains("6 groups over road.seed"), "{printed}");
     let header = std::fs::read_to_string(&stats).unwrap();
     assert!(header.starts_with("vehicle.speed,y,afd_max_count,afd_max_mean,afd_max_std,afd_max_min,afd_max_p05,afd_max_p50,afd_max_p95,afd_max_max,afm_max_count"));
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/stats_check.py");
-    let out = common::python()
-        .arg(script)
-        .arg(&study)
-        .arg("road.seed")
-        .arg(&stats)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
+    common::python_check(
+        "stats_check.py",
+        &[study.as_os_str(), "road.seed".as_ref(), stats.as_os_str()],
     );
     let json: serde_json::Value = serde_json::from_str(&ok(&[
         "stats",

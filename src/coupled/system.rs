@@ -242,13 +242,7 @@ impl MultiAxleSystem {
         let mut trig = Trig::empty();
         for ((wheel, force), &on) in self.wheels.iter().zip(out.iter_mut()).zip(on) {
             let x = self.wheel_position(wheel, t);
-            let deck = if on {
-                trig.set_behind(&front, wheel, x);
-                self.deck_with(wheel, &trig, q, v)
-            } else {
-                (0.0, 0.0)
-            };
-            let (g, rate) = self.ground(wheel, x, deck);
+            let (g, rate) = self.ground_under(wheel, x, on, (&front, &mut trig), (q, v));
             *force = self.contact_force(wheel, &q[n..], &v[n..], g, rate);
         }
     }
@@ -261,6 +255,26 @@ impl MultiAxleSystem {
             let (g, rate) = self.ground(wheel, self.wheel_position(wheel, t), deck);
             *force = self.contact_force(wheel, &q[n..], &v[n..], g, rate);
         }
+    }
+
+    /// `(g, g')` under `wheel` at `x`: the deck's `(r, r')` when it is `on`
+    /// the deck (its `sin k x` shifted from the front axle's `trigs.0` into
+    /// `trigs.1`), less the road ([`Self::ground`]).
+    fn ground_under(
+        &self,
+        wheel: &WheelCoupling,
+        x: f64,
+        on: bool,
+        (front, trig): (&Trig, &mut Trig),
+        (q, v): (&[f64], &[f64]),
+    ) -> (f64, f64) {
+        let deck = if on {
+            trig.set_behind(front, wheel, x);
+            self.deck_with(wheel, trig, q, v)
+        } else {
+            (0.0, 0.0)
+        };
+        self.ground(wheel, x, deck)
     }
 
     /// `(g, g')`: how far the ground under `wheel` at `x` has moved down,
@@ -376,13 +390,7 @@ impl MultiAxleSystem {
                 }
                 continue;
             }
-            let deck = if on {
-                trig.set_behind(&front, wheel, x);
-                self.deck_with(wheel, &trig, q, v)
-            } else {
-                (0.0, 0.0)
-            };
-            let (g, rate) = self.ground(wheel, x, deck);
+            let (g, rate) = self.ground_under(wheel, x, on, (&front, &mut trig), (q, v));
             for (f, e) in force.iter_mut().zip(&wheel.contact) {
                 *f += e * (wheel.stiffness * g + wheel.damping * rate);
             }

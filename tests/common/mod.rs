@@ -119,13 +119,16 @@ pub fn run_messages(path: &std::path::Path) -> (Vec<Value>, Vec<Value>) {
 /// Reads a run's MCAP back with the independent reader
 /// `tests/read_mcap.py` against its summary file; fails with its output.
 pub fn read_back(mcap: &std::path::Path, summary: &std::path::Path) {
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = python()
-        .arg(script)
-        .arg(mcap)
-        .arg(summary)
-        .output()
-        .unwrap();
+    python_check("read_mcap.py", &[mcap.as_os_str(), summary.as_os_str()]);
+}
+
+/// Runs the Python check `tests/SCRIPT` with `args`; fails with its output
+/// unless it succeeds.
+pub fn python_check(script: &str, args: &[&std::ffi::OsStr]) {
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join(script);
+    let out = python().arg(script).args(args).output().unwrap();
     assert!(
         out.status.success(),
         "{}{}",
