@@ -14,6 +14,7 @@
 
 use crate::Error;
 use crate::config::{self, Scenario};
+use crate::coupled::VehicleCrossing;
 use crate::crossing::{Crossing, RunOptions};
 use crate::summary::Summary;
 use rayon::prelude::*;
@@ -280,6 +281,26 @@ fn setup_key(s: &Scenario) -> String {
 #[derive(Default)]
 struct Setups {
     built: HashMap<String, Arc<Result<Crossing, CaseFailure>>>,
+    /// Multi-axle crossings on a level road, by everything but the road.
+    vehicles: HashMap<String, Arc<Result<VehicleCrossing, CaseFailure>>>,
+}
+
+/// A multi-axle case's set-up key: its resolved config but the `[road]`,
+/// which each case lays over the shared set-up.
+fn vehicle_key(s: &Scenario) -> String {
+    let mut table: toml::Table = toml::from_str(&s.resolved).unwrap_or_default();
+    table.remove("road");
+    toml::to_string(&table).unwrap_or_default()
+}
+
+/// The set-up of a multi-axle case, on a level road.
+fn vehicle_setup(
+    s: &Scenario,
+    config: &crate::config::VehicleConfig,
+) -> Result<VehicleCrossing, CaseFailure> {
+    let mut level = s.clone();
+    level.road = None;
+    VehicleCrossing::new(&level, config, s.solver.integration).map_err(CaseFailure::from)
 }
 
 /// Set-ups remembered at most.
@@ -303,6 +324,34 @@ impl Setups {
             .map(|(key, s)| (key, Arc::new(Crossing::new(s).map_err(CaseFailure::from))))
             .collect();
         self.built.extend(made);
+        self.prepare_vehicles(scenarios);
+    }
+
+    /// Builds (in parallel) the multi-axle set-ups of `scenarios` not yet
+    /// known.
+    fn prepare_vehicles(&mut self, scenarios: &[&Scenario]) {
+        let mut missing: Vec<(String, &Scenario)> = Vec::new();
+        for s in scenarios.iter().filter(|s| multi_axle(s).is_some()) {
+            let key = vehicle_key(s);
+            if !self.vehicles.contains_key(&key) && !missing.iter().any(|(k, _)| *k == key) {
+                missing.push((key, s));
+            }
+        }
+        if self.vehicles.len() + missing.len() > SETUP_CACHE {
+            self.vehicles.clear();
+        }
+        let made: Vec<(String, Arc<Result<VehicleCrossing, CaseFailure>>)> = missing
+            .into_par_iter()
+            .map(|(key, s)| {
+                let config = multi_axle(s).expect("filtered above");
+                (key, Arc::new(vehicle_setup(s, config)))
+            })
+            .collect();
+        self.vehicles.extend(made);
+    }
+
+    fn vehicle(&self, scenario: &Scenario) -> Arc<Result<VehicleCrossing, CaseFailure>> {
+        self.vehicles[&vehicle_key(scenario)].clone()
     }
 
     fn get(&self, scenario: &Scenario) -> Arc<Result<Crossing, CaseFailure>> {
@@ -373,12 +422,20 @@ fn run_case(
         }
     };
     let (result, axle_force_max) = match multi_axle(&scenario) {
-        Some(config) => match crate::commands::run_vehicle::compute(&scenario, config) {
+        Some(config) => match setups
+            .vehicle(&scenario)
+            .as_ref()
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|smooth| {
+                crate::commands::run_vehicle::compute_on(smooth, &scenario, config)
+                    .map_err(CaseFailure::from)
+            }) {
             Ok(s) => {
                 let (dx, span) = (scenario.plate.dx(), scenario.plate.span());
                 (Ok(s.as_sweep_summary(dx, span)), Some(s.axle_force_max()))
             }
-            Err(e) => (Err(CaseFailure::from(e)), None),
+            Err(failure) => (Err(failure), None),
         },
         None => {
             let result = match setups.get(&scenario).as_ref() {

@@ -28,6 +28,35 @@ pub fn compute_recorded(
     record: Option<usize>,
 ) -> Result<(VehicleSummary, Vec<VehicleSample>), Error> {
     let crossing = VehicleCrossing::new(scenario, config, scenario.solver.integration)?;
+    summarise(&crossing, scenario, config, record)
+}
+
+/// [`compute`] from a crossing set up already for the same scenario but
+/// its road (a study over road seeds sets it up once).
+pub fn compute_on(
+    smooth: &VehicleCrossing,
+    scenario: &Scenario,
+    config: &VehicleConfig,
+) -> Result<VehicleSummary, Error> {
+    let rough = scenario
+        .road
+        .as_ref()
+        .is_some_and(crate::config::RoadConfig::is_rough);
+    if !rough {
+        return Ok(summarise(smooth, scenario, config, None)?.0);
+    }
+    let crossing = smooth.on_road(scenario, config)?;
+    Ok(summarise(&crossing, scenario, config, None)?.0)
+}
+
+/// Runs `crossing` and makes its summary; exit 3 when an estimate exceeds
+/// `solver.max_error`.
+fn summarise(
+    crossing: &VehicleCrossing,
+    scenario: &Scenario,
+    config: &VehicleConfig,
+    record: Option<usize>,
+) -> Result<(VehicleSummary, Vec<VehicleSample>), Error> {
     let run = crossing.run(record)?;
     let report = super::vehicle::VehicleReport::new(config)?;
     let info = VehicleInfo {
@@ -41,14 +70,14 @@ pub fn compute_recorded(
         BridgeModel::Beam => "beam",
     };
     let summary = VehicleSummary::new(
-        &crossing,
+        crossing,
         &run,
         info,
         scenario.title.clone(),
         model,
         scenario.solver.max_error,
     );
-    summary.check(&crossing)?;
+    summary.check(crossing)?;
     Ok((summary, run.samples))
 }
 

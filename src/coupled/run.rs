@@ -96,6 +96,7 @@ pub struct Pass {
 }
 
 /// A multi-axle crossing, ready to run.
+#[derive(Debug, Clone)]
 pub struct VehicleCrossing {
     /// The coupled equations.
     pub system: MultiAxleSystem,
@@ -254,6 +255,15 @@ impl VehicleCrossing {
         if let VehicleMethod::Adaptive { rtol, atol, .. } = &mut crossing.method {
             *atol = *rtol * crossing.largest_statics.0;
         }
+        Ok(crossing)
+    }
+
+    /// This crossing on `scenario`'s road: everything but the road (modes,
+    /// lines, statics, step) is reused, so that a study over road seeds
+    /// builds it once.
+    pub fn on_road(&self, scenario: &Scenario, config: &VehicleConfig) -> Result<Self, Error> {
+        let mut crossing = self.clone();
+        crossing.system.set_road(scenario, config)?;
         Ok(crossing)
     }
 

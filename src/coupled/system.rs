@@ -173,6 +173,16 @@ impl MultiAxleSystem {
         })
     }
 
+    /// Puts the vehicle on `scenario`'s road: its surface, and the static
+    /// equilibrium on it that the crossing starts from.
+    pub fn set_road(&mut self, scenario: &Scenario, config: &VehicleConfig) -> Result<(), Error> {
+        let assembled = Vehicle::new(&config.description, config.g)
+            .map_err(|e| Error::Config(ConfigError::Vehicle(e)))?;
+        self.surface = crate::surface::build(scenario)?;
+        self.initial = initial_state(&assembled, &self.wheels, &self.surface, config.start);
+        Ok(())
+    }
+
     /// Whether any damper acts: the bridge's, a suspension's or a tyre's.
     /// Undamped, the accelerations do not read the velocities, and the
     /// adaptive RKN6(4) pair applies.
