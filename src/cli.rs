@@ -7,9 +7,12 @@ use std::path::PathBuf;
 const ABOUT: &str = "Dynamic response of highway bridges to moving vehicles.
 
 The bridge is an orthotropic plate simply supported at x = 0, a and free at
-y = ±b/2; the vehicle a sprung mass on a lane y = c. Configs are TOML in any
-consistent unit system (the paper uses kgf, m, s): frequencies come out in
-cycles per unit of time of that system, Hz when it is seconds.";
+y = ±b/2 (or a beam); the vehicle the paper's sprung mass on a lane y = c
+([load]), or a multi-axle vehicle that bounces, pitches and rolls
+([vehicle]), on a level deck or a rough road ([road]). Configs are TOML in
+any consistent unit system (the paper uses kgf, m, s; a [vehicle] is SI):
+frequencies come out in cycles per unit of time of that system, Hz when it
+is seconds.";
 
 const EXIT_CODES: &str = "Exit codes:
   0  success: every number printed is within its error estimate's bound
