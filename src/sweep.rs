@@ -285,12 +285,15 @@ struct Setups {
     vehicles: HashMap<String, Arc<Result<VehicleCrossing, CaseFailure>>>,
 }
 
-/// A multi-axle case's set-up key: its resolved config but the `[road]`,
-/// which each case lays over the shared set-up.
+/// A multi-axle case's set-up key: the whole scenario but its `[road]`,
+/// which each case lays over the shared set-up (and the resolved TOML,
+/// which holds the road too). Numbers print in their shortest round-trip
+/// form, so equal keys mean equal scenarios.
 fn vehicle_key(s: &Scenario) -> String {
-    let mut table: toml::Table = toml::from_str(&s.resolved).unwrap_or_default();
-    table.remove("road");
-    toml::to_string(&table).unwrap_or_default()
+    let mut level = s.clone();
+    level.road = None;
+    level.resolved.clear();
+    format!("{level:?}")
 }
 
 /// The set-up of a multi-axle case, on a level road.
@@ -310,7 +313,8 @@ impl Setups {
     /// Builds (in parallel) the set-ups of `scenarios` not yet known.
     fn prepare(&mut self, scenarios: &[&Scenario]) {
         let mut missing: Vec<(String, &Scenario)> = Vec::new();
-        for s in scenarios {
+        // A multi-axle case has its own set-up (`prepare_vehicles`).
+        for s in scenarios.iter().filter(|s| multi_axle(s).is_none()) {
             let key = setup_key(s);
             if !self.built.contains_key(&key) && !missing.iter().any(|(k, _)| *k == key) {
                 missing.push((key, s));

@@ -74,6 +74,20 @@ fn a_key_that_was_not_swept_is_refused() {
         err.contains("--over vehicle.speed") && err.contains("road.seed"),
         "{err}"
     );
+    let nan = dir.join("nan.csv");
+    std::fs::write(
+        &nan,
+        "road.seed,y,afd_max,afm_max,r_max,axle_force_max,status,error\n1,0,NaN,1.2,1.0,1.0,ok,\n",
+    )
+    .unwrap();
+    let out = bridgedyn()
+        .args(["stats", nan.to_str().unwrap(), "--over", "road.seed"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("`NaN` in afd_max is not a finite number")
+    );
     let no_y = dir.join("no-y.csv");
     std::fs::write(&no_y, "a,b\n1,2\n").unwrap();
     let out = bridgedyn()

@@ -67,23 +67,11 @@ pub fn write_run_mcap<W: std::io::Write + std::io::Seek>(
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     {
         let scenario = config::load(&args.config.config, &args.config.overrides)?;
-        if let (Some(vehicle), None) = (&scenario.vehicle, scenario.load.vehicle)
-            && vehicle.speed.is_some()
-        {
+        if let Some(vehicle) = crate::sweep::multi_axle(&scenario) {
             return super::run_vehicle::run(args, &scenario, vehicle, out);
         }
     }
-    let mut outputs = Transaction::new([&args.config.config]);
-    let mut mcap = args
-        .output
-        .as_deref()
-        .map(|path| outputs.add("-o", path))
-        .transpose()?;
-    let mut summary_file = args
-        .summary
-        .as_deref()
-        .map(|path| outputs.add("--summary", path))
-        .transpose()?;
+    let (outputs, mut mcap, mut summary_file) = open_outputs(args)?;
     let scenario = config::load(&args.config.config, &args.config.overrides)?;
     let outcome = compute(&scenario, args.output.is_some())?;
     let summary = &outcome.summary;
@@ -111,6 +99,32 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         .map_err(write_error)?;
     }
     Ok(())
+}
+
+/// The outputs of `bridgedyn run`, checked and opened together: `-o`'s
+/// MCAP and `--summary`'s JSON, each when asked for.
+pub(super) fn open_outputs(
+    args: &RunArgs,
+) -> Result<
+    (
+        Transaction,
+        Option<crate::output::Output>,
+        Option<crate::output::Output>,
+    ),
+    Error,
+> {
+    let mut outputs = Transaction::new([&args.config.config]);
+    let mcap = args
+        .output
+        .as_deref()
+        .map(|path| outputs.add("-o", path))
+        .transpose()?;
+    let summary = args
+        .summary
+        .as_deref()
+        .map(|path| outputs.add("--summary", path))
+        .transpose()?;
+    Ok((outputs, mcap, summary))
 }
 
 fn run_metadata(scenario: &Scenario, outcome: &RunOutcome) -> BTreeMap<String, String> {

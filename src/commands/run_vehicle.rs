@@ -6,7 +6,6 @@ use crate::Error;
 use crate::cli::RunArgs;
 use crate::config::{BridgeModel, Scenario, VehicleConfig};
 use crate::coupled::{VehicleCrossing, VehicleInfo, VehicleSample, VehicleSummary};
-use crate::output::Transaction;
 use crate::output::mcap::{
     Frame, McapContext, MidspanMessage, PointMessage, VehicleMessage, WheelMessage,
     vehicle_summary_schema, write_frames,
@@ -101,17 +100,7 @@ pub fn run(
     config: &VehicleConfig,
     out: &mut impl Write,
 ) -> Result<(), Error> {
-    let mut outputs = Transaction::new([&args.config.config]);
-    let mut mcap = args
-        .output
-        .as_deref()
-        .map(|path| outputs.add("-o", path))
-        .transpose()?;
-    let mut summary_file = args
-        .summary
-        .as_deref()
-        .map(|path| outputs.add("--summary", path))
-        .transpose()?;
+    let (outputs, mut mcap, mut summary_file) = super::run::open_outputs(args)?;
     let record = args.output.is_some().then_some(scenario.output.max_samples);
     let (summary, samples) = compute_recorded(scenario, config, record)?;
     warn(&summary);
@@ -275,20 +264,9 @@ fn write_table(s: &VehicleSummary, origin: &str, out: &mut impl Write) -> std::i
         "y/b", "AFD max", "x/a", "AFM max", "x/a"
     )?;
     for p in &s.points {
-        let (xd, xm) = (
-            pick_x(
-                p.afd_max,
-                p.static_deflection.value,
-                p.deflection_max.x,
-                p.deflection_min.x,
-            ),
-            pick_x(
-                p.afm_max,
-                p.static_moment.value,
-                p.moment_max.x,
-                p.moment_min.x,
-            ),
-        );
+        // Where the factor's extreme is (the largest's, for a null factor).
+        let xd = p.x_at_afd_max().unwrap_or(p.deflection_max.x);
+        let xm = p.x_at_afm_max().unwrap_or(p.moment_max.x);
         writeln!(
             out,
             "{:>7.3} {:>9} {:>8.4} {:>9} {:>8.4}",
@@ -335,13 +313,5 @@ fn integration(s: &VehicleSummary) -> String {
             s.integrator,
             tolerance.unwrap_or(f64::NAN)
         ),
-    }
-}
-
-/// Where the factor's chosen extreme is.
-fn pick_x(factor: Option<f64>, reference: f64, x_max: f64, x_min: f64) -> f64 {
-    match factor {
-        Some(_) if reference < 0.0 => x_min,
-        _ => x_max,
     }
 }

@@ -97,16 +97,20 @@ fn read_study(path: &std::path::Path, over: &str) -> Result<Study, Error> {
             if cell.is_empty() {
                 continue;
             }
-            let value: f64 = cell.parse().map_err(|_| {
-                bad(
-                    &shown,
-                    format!(
-                        "row {}: `{cell}` in {} is not a number",
-                        line + 2,
-                        header[c]
-                    ),
-                )
-            })?;
+            let value: f64 = cell
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .ok_or_else(|| {
+                    bad(
+                        &shown,
+                        format!(
+                            "row {}: `{cell}` in {} is not a finite number",
+                            line + 2,
+                            header[c]
+                        ),
+                    )
+                })?;
             samples.push(value);
         }
     }

@@ -84,6 +84,35 @@ pub struct PointSummary {
     pub static_moment: Extreme,
 }
 
+impl PointSummary {
+    /// Where the extreme that `afd_max` divides is: the largest deflection,
+    /// or the smallest where the static extreme is negative; null with the
+    /// factor.
+    pub fn x_at_afd_max(&self) -> Option<f64> {
+        factor_position(
+            self.afd_max,
+            self.static_deflection.value,
+            self.deflection_max,
+            self.deflection_min,
+        )
+    }
+
+    /// Likewise for `afm_max`.
+    pub fn x_at_afm_max(&self) -> Option<f64> {
+        factor_position(
+            self.afm_max,
+            self.static_moment.value,
+            self.moment_max,
+            self.moment_min,
+        )
+    }
+}
+
+/// The position of the extreme a factor over `reference` divides.
+fn factor_position(factor: Option<f64>, reference: f64, max: Extreme, min: Extreme) -> Option<f64> {
+    factor.map(|_| if reference < 0.0 { min.x } else { max.x })
+}
+
 /// The whole summary, as `--json` prints it.
 #[derive(Debug, Clone, Serialize)]
 pub struct VehicleSummary {
@@ -243,9 +272,6 @@ impl VehicleSummary {
     pub fn as_sweep_summary(&self, dx: f64, span: f64) -> Summary {
         let [max, min] = self.interaction_force;
         let weight = self.vehicle.weight;
-        let chosen = |factor: Option<f64>, reference: f64, top: Extreme, bottom: Extreme| {
-            factor.map(|_| if reference < 0.0 { bottom.x } else { top.x })
-        };
         let points = self
             .points
             .iter()
@@ -253,13 +279,8 @@ impl VehicleSummary {
                 y: p.y,
                 afd_max: p.afd_max,
                 afm_max: p.afm_max,
-                x_at_afd_max: chosen(
-                    p.afd_max,
-                    p.static_deflection.value,
-                    p.deflection_max,
-                    p.deflection_min,
-                ),
-                x_at_afm_max: chosen(p.afm_max, p.static_moment.value, p.moment_max, p.moment_min),
+                x_at_afd_max: p.x_at_afd_max(),
+                x_at_afm_max: p.x_at_afm_max(),
                 static_delta_d: p.static_deflection.value * dx / (weight * span * span),
                 static_delta_m: p.static_moment.value / weight,
                 static_deflection: p.static_deflection.value,
