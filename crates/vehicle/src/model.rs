@@ -366,10 +366,53 @@ impl Vehicle {
         })
     }
 
+    /// The seed paper's moving load as a vehicle: a mass `M` on a spring `k`
+    /// bearing on the deck through one wheel on the centre line, with no
+    /// unsprung mass and no damper (eqs. 7-8 of the seed). One DOF, the
+    /// body's bounce, and `F = M g + k (z − r)`. With `k = 0` it is the
+    /// moving constant force `M g` (Fryba 1972, ch. 1): no DOF at all, a
+    /// wheel whose force never changes. Any `mass > 0` and `stiffness >= 0`
+    /// are taken as given (the paper's `[load]` may be in any consistent
+    /// units); the caller checks their ranges.
+    pub fn point_load(mass: f64, stiffness: f64, g: f64) -> Self {
+        let weight = mass * g;
+        let dofs: Vec<Dof> = if stiffness > 0.0 {
+            vec![Dof::Bounce { body: 0 }]
+        } else {
+            Vec::new()
+        };
+        let n = dofs.len();
+        let wheel = Wheel {
+            axle: 0,
+            side: 0,
+            position: 0.0,
+            offset: 0.0,
+            contact: DVector::from_element(n, 1.0),
+            stiffness,
+            damping: 0.0,
+            static_load: weight,
+        };
+        Self {
+            dofs,
+            mass: DMatrix::from_element(n, n, mass),
+            damping: DMatrix::zeros(n, n),
+            stiffness: DMatrix::from_element(n, n, stiffness),
+            wheels: vec![wheel],
+            weight,
+            static_displacement: DVector::from_element(
+                n,
+                if n > 0 { weight / stiffness } else { 0.0 },
+            ),
+        }
+    }
+
     /// The undamped natural frequencies on a rigid road, Hz, ascending:
     /// `det(K − ω² M) = 0`, solved as the symmetric `L⁻¹ K L⁻ᵀ` with
     /// `M = L Lᵀ`.
     pub fn frequencies_hz(&self) -> Vec<f64> {
+        if self.dofs.is_empty() {
+            return Vec::new();
+        }
         let l = self
             .mass
             .clone()

@@ -293,3 +293,58 @@ fn invalid_values_name_their_key() {
         "{message}"
     );
 }
+
+/// The paper's `[load]` as a vehicle: one bounce at `sqrt(k/M)/2π` carrying
+/// `M g` on its wheel, and with `k = 0` a moving force with no DOF.
+#[test]
+fn a_point_load_is_the_papers_sprung_mass_or_a_moving_force() {
+    let (mass, stiffness) = (18000.0, 27_396_306.853_313_178);
+    let sprung = Vehicle::point_load(mass, stiffness, G);
+    let same = Vehicle::new(&one_spring_and_mass(mass, stiffness), G).unwrap();
+    assert_eq!(sprung.dofs, same.dofs);
+    assert_eq!(sprung.mass, same.mass);
+    assert_eq!(sprung.stiffness, same.stiffness);
+    assert_eq!(sprung.wheels[0].contact, same.wheels[0].contact);
+    assert!(close(
+        sprung.wheels[0].static_load,
+        same.wheels[0].static_load,
+        1e-15
+    ));
+    let omega = (stiffness / mass).sqrt();
+    assert_all_close(
+        &sprung.frequencies_hz(),
+        &[omega / (2.0 * std::f64::consts::PI)],
+        1e-14,
+        "f",
+    );
+    let force = Vehicle::point_load(mass, 0.0, G);
+    assert!(force.dofs.is_empty());
+    assert!(force.frequencies_hz().is_empty());
+    assert_eq!(force.wheels.len(), 1);
+    assert_eq!(force.wheels[0].static_load, mass * G);
+    assert_eq!(force.wheels[0].stiffness, 0.0);
+    assert_eq!(force.static_axle_loads(), vec![mass * G]);
+}
+
+fn one_spring_and_mass(mass: f64, stiffness: f64) -> Description {
+    Description {
+        bodies: vec![Body {
+            mass,
+            pitch_inertia: 0.0,
+            roll_inertia: 0.0,
+            centre: 0.0,
+            hitch: None,
+        }],
+        axles: vec![Axle {
+            position: 0.0,
+            body: 0,
+            track: 0.0,
+            unsprung_mass: 0.0,
+            suspension_stiffness: stiffness,
+            suspension_damping: 0.0,
+            tyre_stiffness: 0.0,
+            tyre_damping: 0.0,
+            anti_roll_stiffness: 0.0,
+        }],
+    }
+}
