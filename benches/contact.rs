@@ -6,12 +6,12 @@
 //! its restarts.
 
 use bridgedyn::config;
-use bridgedyn::coupled::VehicleCrossing;
+use bridgedyn::engine::{Crossing, setup};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
 
-fn crossing(extra: &[&str]) -> VehicleCrossing {
+fn crossing(extra: &[&str]) -> Crossing {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
     let mut overrides: Vec<String> = [
@@ -23,8 +23,7 @@ fn crossing(extra: &[&str]) -> VehicleCrossing {
     .to_vec();
     overrides.extend(extra.iter().map(|s| s.to_string()));
     let scenario = config::load(&path, &overrides).unwrap();
-    let vehicle = scenario.vehicle.as_ref().unwrap();
-    VehicleCrossing::new(&scenario, vehicle, scenario.solver.integration).unwrap()
+    setup::crossing(&scenario).unwrap()
 }
 
 fn bench_contact(c: &mut Criterion) {
@@ -50,15 +49,15 @@ fn bench_contact(c: &mut Criterion) {
     ];
     for (name, extra) in cases {
         let crossing = crossing(&extra);
-        let run = crossing.run(None).unwrap();
+        let run = crossing.run(None, 1.0).unwrap();
         eprintln!(
             "{name}: {} flights, {} + {} steps",
-            run.flights.len(),
+            run.estimate.flights.len(),
             run.steps.0,
             run.steps.1
         );
         c.bench_function(&format!("contact/tractor_semitrailer_{name}"), |b| {
-            b.iter(|| black_box(&crossing).run(None).unwrap())
+            b.iter(|| black_box(&crossing).run(None, 1.0).unwrap())
         });
     }
 }

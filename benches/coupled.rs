@@ -7,14 +7,11 @@
 //! growing with modes × wheels.
 
 use bridgedyn::config;
-use bridgedyn::coupled::{MultiAxleSystem, VehicleCrossing, integrate_crossing};
+use bridgedyn::engine::{MultiAxleSystem, integrate_crossing, setup};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rkn::{Ignore, StepControl, tableau::RKN4};
 use std::hint::black_box;
 use std::path::Path;
-
-/// The default step, a tenth of the shortest period.
-const PAPER_STEP: config::Integration = config::Integration::PaperFixed { step: 0.1 };
 
 fn system(harmonics: &str) -> MultiAxleSystem {
     tracked_system(harmonics, false)
@@ -31,9 +28,7 @@ fn tracked_system(harmonics: &str, tracked: bool) -> MultiAxleSystem {
         overrides.extend((0..2).map(|b| format!("vehicle.body.{b}.roll_inertia=3.0e4")));
     }
     let scenario = config::load(&path, &overrides).unwrap();
-    let vehicle = scenario.vehicle.as_ref().unwrap();
-    let zeta = |p: &[f64]| vec![0.0; p.len()];
-    MultiAxleSystem::new(&scenario, vehicle, 20.0, &zeta).unwrap()
+    setup::crossing(&scenario).unwrap().system
 }
 
 /// The whole multi-axle run (the run and its companion at half the step,
@@ -42,17 +37,17 @@ fn bench_run(c: &mut Criterion) {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
     for harmonics in ["[1]", "[1, 2, 3]"] {
-        let scenario = config::load(&path, &[format!("solver.m={harmonics}")]).unwrap();
-        let vehicle = scenario.vehicle.as_ref().unwrap();
+        let overrides = [format!("solver.m={harmonics}"), "solver.step=0.1".into()];
+        let scenario = config::load(&path, &overrides).unwrap();
         let modes = if harmonics == "[1]" { 5 } else { 15 };
         c.bench_function(
             &format!("coupled/setup_tractor_semitrailer_{modes}_modes"),
-            |b| b.iter(|| VehicleCrossing::new(black_box(&scenario), vehicle, PAPER_STEP).unwrap()),
+            |b| b.iter(|| setup::crossing(black_box(&scenario)).unwrap()),
         );
-        let crossing = VehicleCrossing::new(&scenario, vehicle, PAPER_STEP).unwrap();
+        let crossing = setup::crossing(&scenario).unwrap();
         c.bench_function(
             &format!("coupled/run_tractor_semitrailer_{modes}_modes"),
-            |b| b.iter(|| black_box(&crossing).run(None).unwrap()),
+            |b| b.iter(|| black_box(&crossing).run(None, 1.0).unwrap()),
         );
     }
 }

@@ -5,7 +5,7 @@
 //! (the run and its companion).
 
 use bridgedyn::config;
-use bridgedyn::coupled::VehicleCrossing;
+use bridgedyn::engine::setup;
 use criterion::{Criterion, criterion_group, criterion_main};
 use road::{Class, Psd, RandomRoad, Tracks};
 use std::hint::black_box;
@@ -36,16 +36,12 @@ fn bench_road(c: &mut Criterion) {
     .map(String::from)
     .to_vec();
     let scenario = config::load(&path, &overrides).unwrap();
-    let vehicle = scenario.vehicle.as_ref().unwrap();
-    let crossing = VehicleCrossing::new(&scenario, vehicle, scenario.solver.integration).unwrap();
+    let crossing = setup::crossing(&scenario).unwrap();
     c.bench_function("road/tractor_semitrailer_class_b_15_modes_run", |b| {
-        b.iter(|| black_box(&crossing).run(None).unwrap())
+        b.iter(|| black_box(&crossing).run(None, 1.0).unwrap())
     });
     c.bench_function("road/tractor_semitrailer_class_b_15_modes_setup", |b| {
-        b.iter(|| {
-            VehicleCrossing::new(black_box(&scenario), vehicle, scenario.solver.integration)
-                .unwrap()
-        })
+        b.iter(|| setup::crossing(black_box(&scenario)).unwrap())
     });
 }
 

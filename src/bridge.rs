@@ -18,116 +18,51 @@ use quasistatic::asymptotic::{beam_strip_sum, point_load_error};
 use quasistatic::{Extreme, LinesTable, extreme_of};
 use std::f64::consts::PI;
 
-/// One retained mode, reduced to what the crossing needs.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModalTerm {
-    /// Harmonic number along the span.
-    pub m: u32,
-    /// Rank within the harmonic.
-    pub n: u32,
-    /// Circular frequency `p_j`.
-    pub omega: f64,
-    /// `f_j / K_j`, so that the modal force per unit `R` is
-    /// `(f_j / K_j) sin(k_j v t) / (ρ a b)` (eq. 7 with its `ρ`).
-    pub load_over_norm: f64,
-    /// `Y_j(c)`: the shape on the lane, for the spring's end, eq. (8).
-    pub lane_shape: f64,
-    /// `Y_j(y_i) sin(k_j a/2)` at each output point.
-    pub deflection_shape: Vec<f64>,
-    /// `(D_x k_j² Y_j - D_1 Y_j''/b²) sin(k_j a/2)` at each output point: the
-    /// moment `M_x` per unit modal coordinate.
-    pub moment_shape: Vec<f64>,
-}
+/// A mode `(m, n)`: harmonic `m` along the span, rank `n` within it by
+/// frequency (always 1 for the beam).
+pub type ModeId = (u32, u32);
 
-/// The retained modes and the fundamental of the bridge.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModalBasis {
-    /// Modes, ordered by frequency.
-    pub terms: Vec<ModalTerm>,
-    /// `p_11`, the fundamental circular frequency (`T = 2π / p_11`).
-    pub fundamental: f64,
-}
-
-impl ModalBasis {
-    /// The modes of the scenario: for the plate, `solver.n` per harmonic of
-    /// `solver.m`; for the beam, harmonics `1..=N` with `N` the same count.
-    pub fn build(scenario: &Scenario) -> Result<Self, Error> {
-        let plate = &scenario.plate;
-        let (a, b) = (plate.span(), plate.width());
-        let e = scenario.load.patch * a;
-        let lane = scenario.load.lane;
-        let half_width = e / b;
-        let points = &scenario.output.points;
-        let sinc = |k: f64| {
-            if k * e == 0.0 {
-                1.0
-            } else {
-                (k * e).sin() / (k * e)
-            }
-        };
-        let mut terms = Vec::new();
-        match scenario.model {
-            BridgeModel::Plate => {
-                let count = scenario.solver.modes_per_harmonic as usize;
-                for &m in &scenario.solver.harmonics {
-                    let k = f64::from(m) * PI / a;
-                    let midspan = (k * a / 2.0).sin();
-                    for mode in modes(plate, m, count)? {
-                        let shape = &mode.shape;
-                        let f = sinc(k) * shape.patch_average(lane, half_width)?;
-                        terms.push(ModalTerm {
-                            m,
-                            n: mode.n,
-                            omega: mode.omega,
-                            load_over_norm: f / shape.k(),
-                            lane_shape: shape.eval(lane).value,
-                            deflection_shape: points
-                                .iter()
-                                .map(|&y| shape.eval(y).value * midspan)
-                                .collect(),
-                            moment_shape: points
-                                .iter()
-                                .map(|&y| {
-                                    let v = shape.eval(y);
-                                    (plate.dx() * k * k * v.value - plate.d1() * v.d2 / (b * b))
-                                        * midspan
-                                })
-                                .collect(),
-                        });
-                    }
-                }
-                terms.sort_by(|x, y| x.omega.total_cmp(&y.omega));
-            }
-            BridgeModel::Beam => {
-                for (m, k, omega) in beam_modes(scenario) {
-                    let midspan = (k * a / 2.0).sin();
-                    terms.push(ModalTerm {
-                        m,
-                        n: 1,
-                        omega,
-                        load_over_norm: sinc(k) / 0.5,
-                        lane_shape: 1.0,
-                        deflection_shape: vec![midspan; points.len()],
-                        moment_shape: vec![plate.dx() * k * k * midspan; points.len()],
-                    });
-                }
-            }
+/// The modes a crossing retains, or probes: `solver.n` per harmonic of
+/// `solver.m` for the plate; for the beam the harmonics `1..=N`, with `N`
+/// the count the plate would retain (`solver.m` times `solver.n`).
+pub fn retained_modes(scenario: &Scenario) -> Vec<ModeId> {
+    let solver = &scenario.solver;
+    match scenario.model {
+        BridgeModel::Plate => solver
+            .harmonics
+            .iter()
+            .flat_map(|&m| (1..=solver.modes_per_harmonic).map(move |n| (m, n)))
+            .collect(),
+        BridgeModel::Beam => {
+            let count = solver.harmonics.len() as u32 * solver.modes_per_harmonic;
+            (1..=count).map(|m| (m, 1)).collect()
         }
-        let fundamental = match scenario.model {
-            BridgeModel::Plate => modes(plate, 1, 1)?[0].omega,
-            BridgeModel::Beam => (PI / a).powi(2) * (plate.dx() / plate.rho()).sqrt(),
-        };
-        Ok(Self { terms, fundamental })
     }
 }
 
-/// The retained modes as the wheels of a vehicle see them, on several lanes
-/// (`y/b`) at once: per mode `p_j`, `k_j = m π / a` and the modal mass
-/// `ρ a b K_j`, and per lane `Y_j(c)` (where a wheel reads the deck, eq. 8)
-/// and `f_j = sinc(k_j e) (1/2e) ∫ Y_j dy` over its patch (where it loads
-/// the deck, eq. 7). Ordered by frequency, as [`ModalBasis`].
+/// `p_11`, the fundamental circular frequency (`T = 2π / p_11`): of the
+/// plate's first mode, or `(π/a)² sqrt(D_x/ρ)` for the beam.
+pub fn fundamental(scenario: &Scenario) -> Result<f64, Error> {
+    let plate = &scenario.plate;
+    Ok(match scenario.model {
+        BridgeModel::Plate => modes(plate, 1, 1)?[0].omega,
+        BridgeModel::Beam => (PI / plate.span()).powi(2) * (plate.dx() / plate.rho()).sqrt(),
+    })
+}
+
+/// Modes as the wheels of a vehicle and the output points see them, on
+/// several lanes (`y/b`) at once: per mode `p_j`, `k_j = m π / a` and the
+/// modal mass `ρ a b K_j`; per lane `Y_j(c)` (where a wheel reads the deck,
+/// eq. 8) and `f_j = sinc(k_j e) (1/2e) ∫ Y_j dy` over its patch (where it
+/// loads the deck, eq. 7, with `K_j = (1/2) ∫ Y_j² dη`); per midspan output
+/// point `Y_j(y_i) sin(k_j a/2)` and the modal moment
+/// `(D_x k_j² Y_j − D_1 Y_j''/b²) sin(k_j a/2)` (eq. 16). Ordered by
+/// frequency. For the beam, `Y ≡ 1`, `K = 1/2` and `f = sinc(k e)`: an
+/// Euler-Bernoulli beam with `EI = D_x b` and mass `ρ b` per length.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LaneModes {
+    /// `(m, n)` of each mode.
+    pub ids: Vec<ModeId>,
     /// `p_j`.
     pub omega: Vec<f64>,
     /// `k_j = m π / a`.
@@ -138,95 +73,154 @@ pub struct LaneModes {
     pub shape: Vec<Vec<f64>>,
     /// `[lane][mode]`: `f_j`.
     pub load: Vec<Vec<f64>>,
+    /// `[point][mode]`: `Y_j(y_i) sin(k_j a/2)`.
+    pub deflection_shape: Vec<Vec<f64>>,
+    /// `[point][mode]`: the moment `M_x` per unit modal coordinate.
+    pub moment_shape: Vec<Vec<f64>>,
 }
 
-/// The beam's modes `(m, k_m, p_m)`: harmonics `1..=N`, with `N` the count
-/// the plate would retain (`solver.m` times `solver.n`), `k = mπ/a` and
-/// `p = k² sqrt(D_x/ρ)` (an Euler-Bernoulli beam with `EI = D_x b`).
-fn beam_modes(scenario: &Scenario) -> impl Iterator<Item = (u32, f64, f64)> {
-    let plate = &scenario.plate;
-    let count = scenario.solver.harmonics.len() * scenario.solver.modes_per_harmonic as usize;
-    let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
-    let a = plate.span();
-    (1..=count as u32).map(move |m| {
-        let k = f64::from(m) * PI / a;
-        (m, k, k * k * speed_of_bending)
-    })
-}
-
-/// One mode on the lanes, before [`LaneModes`] transposes them.
-struct LaneMode {
+/// One mode on the lanes and points, before [`LaneModes`] transposes them.
+struct ModeRow {
+    id: ModeId,
     omega: f64,
     wavenumber: f64,
     /// `K_j`.
     norm: f64,
     shape: Vec<f64>,
     load: Vec<f64>,
+    deflection: Vec<f64>,
+    moment: Vec<f64>,
 }
 
 impl LaneModes {
-    /// The modes of `scenario` (its model, `solver.m` and `solver.n`) on
-    /// `lanes`, with square patches of half-side `patch · a`.
-    pub fn build(scenario: &Scenario, lanes: &[f64], patch: f64) -> Result<Self, Error> {
-        let plate = &scenario.plate;
-        let (a, b) = (plate.span(), plate.width());
-        let e = patch * a;
-        let sinc = |k: f64| {
-            if k * e == 0.0 {
-                1.0
-            } else {
-                (k * e).sin() / (k * e)
-            }
+    /// The modes `ids` of `scenario`'s bridge (its model and plate) on
+    /// `lanes`, with square patches of half-side `patch · a`, at the
+    /// scenario's output points.
+    pub fn build(
+        scenario: &Scenario,
+        lanes: &[f64],
+        patch: f64,
+        ids: &[ModeId],
+    ) -> Result<Self, Error> {
+        let mut rows = match scenario.model {
+            BridgeModel::Plate => plate_rows(scenario, lanes, patch, ids)?,
+            BridgeModel::Beam => beam_rows(scenario, lanes, patch, ids),
         };
-        let rho_ab = plate.rho() * a * b;
-        let mut rows: Vec<LaneMode> = Vec::new();
-        match scenario.model {
-            BridgeModel::Plate => {
-                let count = scenario.solver.modes_per_harmonic as usize;
-                for &m in &scenario.solver.harmonics {
-                    let k = f64::from(m) * PI / a;
-                    for mode in modes(plate, m, count)? {
-                        let shape = &mode.shape;
-                        let averages = lanes
-                            .iter()
-                            .map(|&c| shape.patch_average(c, e / b).map(|f| f * sinc(k)))
-                            .collect::<Result<_, _>>()?;
-                        rows.push(LaneMode {
-                            omega: mode.omega,
-                            wavenumber: k,
-                            norm: shape.k(),
-                            shape: lanes.iter().map(|&c| shape.eval(c).value).collect(),
-                            load: averages,
-                        });
-                    }
-                }
-                rows.sort_by(|x, y| x.omega.total_cmp(&y.omega));
-            }
-            BridgeModel::Beam => {
-                for (_, k, omega) in beam_modes(scenario) {
-                    rows.push(LaneMode {
-                        omega,
-                        wavenumber: k,
-                        norm: 0.5,
-                        shape: vec![1.0; lanes.len()],
-                        load: vec![sinc(k); lanes.len()],
-                    });
-                }
-            }
-        }
-        let per_lane = |pick: fn(&LaneMode) -> &Vec<f64>| {
-            (0..lanes.len())
+        rows.sort_by(|x, y| x.omega.total_cmp(&y.omega));
+        let rho_ab = scenario.plate.rho() * scenario.plate.span() * scenario.plate.width();
+        let transpose = |count: usize, pick: fn(&ModeRow) -> &Vec<f64>| {
+            (0..count)
                 .map(|l| rows.iter().map(|row| pick(row)[l]).collect())
                 .collect()
         };
+        let points = scenario.output.points.len();
         Ok(Self {
+            ids: rows.iter().map(|r| r.id).collect(),
             omega: rows.iter().map(|r| r.omega).collect(),
             wavenumber: rows.iter().map(|r| r.wavenumber).collect(),
             modal_mass: rows.iter().map(|r| rho_ab * r.norm).collect(),
-            shape: per_lane(|row| &row.shape),
-            load: per_lane(|row| &row.load),
+            shape: transpose(lanes.len(), |row| &row.shape),
+            load: transpose(lanes.len(), |row| &row.load),
+            deflection_shape: transpose(points, |row| &row.deflection),
+            moment_shape: transpose(points, |row| &row.moment),
         })
     }
+
+    /// The number of modes.
+    pub fn len(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.omega.is_empty()
+    }
+}
+
+/// `sinc(k e)`, the patch's average of `sin k x` over its length.
+fn sinc(k: f64, e: f64) -> f64 {
+    if k * e == 0.0 {
+        1.0
+    } else {
+        (k * e).sin() / (k * e)
+    }
+}
+
+/// The plate's modes `ids`, each harmonic's solved once for its highest rank.
+fn plate_rows(
+    scenario: &Scenario,
+    lanes: &[f64],
+    patch: f64,
+    ids: &[ModeId],
+) -> Result<Vec<ModeRow>, Error> {
+    let plate = &scenario.plate;
+    let (a, b) = (plate.span(), plate.width());
+    let e = patch * a;
+    let mut harmonics: Vec<u32> = ids.iter().map(|id| id.0).collect();
+    harmonics.sort_unstable();
+    harmonics.dedup();
+    let mut rows = Vec::with_capacity(ids.len());
+    for m in harmonics {
+        let highest = ids.iter().filter(|id| id.0 == m).map(|id| id.1).max();
+        let count = highest.unwrap_or(0) as usize;
+        let k = f64::from(m) * PI / a;
+        let midspan = (k * a / 2.0).sin();
+        for mode in modes(plate, m, count)? {
+            if !ids.contains(&(m, mode.n)) {
+                continue;
+            }
+            let shape = &mode.shape;
+            let load = lanes
+                .iter()
+                .map(|&c| shape.patch_average(c, e / b).map(|f| f * sinc(k, e)))
+                .collect::<Result<_, _>>()?;
+            let points = &scenario.output.points;
+            rows.push(ModeRow {
+                id: (m, mode.n),
+                omega: mode.omega,
+                wavenumber: k,
+                norm: shape.k(),
+                shape: lanes.iter().map(|&c| shape.eval(c).value).collect(),
+                load,
+                deflection: points
+                    .iter()
+                    .map(|&y| shape.eval(y).value * midspan)
+                    .collect(),
+                moment: points
+                    .iter()
+                    .map(|&y| {
+                        let v = shape.eval(y);
+                        (plate.dx() * k * k * v.value - plate.d1() * v.d2 / (b * b)) * midspan
+                    })
+                    .collect(),
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The beam's modes `(m, 1)` of `ids`: `k = mπ/a`, `p = k² sqrt(D_x/ρ)`.
+fn beam_rows(scenario: &Scenario, lanes: &[f64], patch: f64, ids: &[ModeId]) -> Vec<ModeRow> {
+    let plate = &scenario.plate;
+    let a = plate.span();
+    let speed_of_bending = (plate.dx() / plate.rho()).sqrt();
+    let points = scenario.output.points.len();
+    ids.iter()
+        .map(|&(m, n)| {
+            let k = f64::from(m) * PI / a;
+            let midspan = (k * a / 2.0).sin();
+            ModeRow {
+                id: (m, n),
+                omega: k * k * speed_of_bending,
+                wavenumber: k,
+                norm: 0.5,
+                shape: vec![1.0; lanes.len()],
+                load: vec![sinc(k, patch * a); lanes.len()],
+                deflection: vec![midspan; points],
+                moment: vec![plate.dx() * k * k * midspan; points],
+            }
+        })
+        .collect()
 }
 
 /// The static influence lines of one point along the lane,

@@ -57,15 +57,14 @@ pub enum Error {
         tolerance: f64,
     },
 
-    /// A fixed step outside RKN4's stability region, for the run or for
-    /// its step-doubling companion.
+    /// A given fixed step too long for the coupled system's highest
+    /// frequency.
     #[error(
         "solver.step = {step}: the step is {seconds:.3e} in the config's time unit and the \
-         coupled system's highest frequency is at most {frequency:.4e} rad per unit time, but \
-         stability and an accurate error estimate need h·ω <= {limit} (RKN4 is stable to \
-         h·ω = 2.5865, and its companion, RKN6(4) at 2h, is accurate to 2h·ω <= 2); use \
-         solver.step <= {largest}, e.g. to {suggested} (a tenth of the coupled system's \
-         shortest period, the paper's rule)"
+         coupled system's highest frequency is about {frequency:.4e} rad per unit time, but a \
+         stable, accurate step and error estimate need h·ω <= {limit} (RKN4 is stable to \
+         h·ω = 2.5865); use --set solver.step={largest} or less, or give neither solver.step \
+         nor solver.tolerance and the engine chooses the step"
     )]
     UnstableStep {
         step: String,
@@ -73,22 +72,25 @@ pub enum Error {
         frequency: f64,
         limit: f64,
         largest: String,
-        suggested: String,
     },
 
-    /// A multi-axle crossing's step too long for RKN4 and its estimate.
+    /// The engine refined the step to a cost limit without meeting
+    /// `solver.max_error`.
     #[error(
-        "solver.step = {step}: the step is {seconds:.3e} s and the highest frequency of the \
-         bridge's modes and the vehicle's is {frequency:.4e} rad/s, so h·ω = {product:.3} but \
-         an accurate integration and error estimate need h·ω <= 1; use solver.step <= \
-         {largest}, e.g. 0.1 (a tenth of the shortest period, the paper's rule)"
+        "{what}: its estimated integration error is still {estimate:.2e} (relative), above \
+         solver.max_error = {bound:e}, after {refinements} halvings of the step to {step} of \
+         the shortest period ({seconds:.3e} in the config's time unit); the next refinement \
+         would take {limit}: {advice}"
     )]
-    StepTooLong {
+    RefinementStopped {
+        what: String,
+        estimate: f64,
+        bound: f64,
+        refinements: usize,
         step: String,
         seconds: f64,
-        frequency: f64,
-        product: f64,
-        largest: String,
+        limit: String,
+        advice: String,
     },
 
     /// Some cases of a sweep failed; the outputs hold every case, the failed
@@ -108,11 +110,12 @@ pub enum Error {
     /// The patch straddles a nodal line of a retained mode: the paper's
     /// coupling then feeds energy into the crossing.
     #[error(
-        "mode (m = {m}, n = {n}) has opposite signs over the patch (modal load factor f/K = \
-         {patch_factor:.3e}) and at the lane's centre (Y = {lane_value:.3e}): the patch straddles \
-         one of its nodal lines, so the paper's coupling (the spring follows the lane's centre, \
-         its force is spread over the patch) is not reciprocal and can grow without bound; use a \
-         smaller load.patch, move load.lane, or retain fewer modes (solver.n)"
+        "mode (m = {m}, n = {n}) has opposite signs over a wheel's patch (its patch average f \
+         = {patch_factor:.3e}) and at the patch's centre (Y = {lane_value:.3e}): the patch \
+         straddles one of its nodal lines, so the coupling (the spring follows the lane's \
+         centre, its force is spread over the patch) is not reciprocal and can grow without \
+         bound; use a smaller load.patch (vehicle.patch), move the lane, or retain fewer modes \
+         (solver.n)"
     )]
     NonReciprocal {
         m: u32,
@@ -190,7 +193,7 @@ impl Error {
             | Self::Inaccurate { .. }
             | Self::FlightsDiffer { .. }
             | Self::UnstableStep { .. }
-            | Self::StepTooLong { .. }
+            | Self::RefinementStopped { .. }
             | Self::NonReciprocal { .. } => exit::NUMERICAL,
             Self::CasesFailed { exit_code, .. } | Self::Resumed { exit_code, .. } => *exit_code,
             Self::Modes(_) => exit::USAGE,

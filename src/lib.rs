@@ -2,21 +2,22 @@
 //! moving sprung loads.
 //!
 //! The library wires the crates together: [`plate_modes`] for the plate's
-//! normal modes, [`quasistatic`] for the static influence series, and (in
-//! later modules) the Runge-Kutta-Nyström integration. The binary is a thin shell around
-//! [`run`].
+//! normal modes, [`quasistatic`] for the static influence series,
+//! [`vehicle`] and [`road`] for what crosses and what it rolls on, and
+//! [`rkn`] for the integration, under the one crossing [`engine`]. Data
+//! flows one way: [`config`] → [`engine`] (bridge, vehicle, road, the run
+//! and its estimates) → [`summary`] → [`output`]; [`sweep`] runs the engine
+//! per case. The binary is a thin shell around [`run`].
 
 pub mod allowances;
 pub mod bridge;
 pub mod cli;
 pub mod commands;
 pub mod config;
-pub mod coupled;
-pub mod crossing;
+pub mod engine;
 mod error;
 pub mod output;
 pub mod plot;
-pub mod response;
 pub mod shard;
 pub mod statics;
 pub mod stats;

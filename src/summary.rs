@@ -1,28 +1,32 @@
-//! The JSON summary of a crossing's peaks: the fields scripts and CI gates
-//! rely on.
+//! The JSON summary of a crossing: the one contract scripts, CI gates, the
+//! sweep's rows and the MCAP's `/summary` rely on, for the paper's `[load]`
+//! and a `[vehicle]` alike.
 //!
-//! `{"interaction_force": {"max", "min", "x_at_max", "x_at_min"}, "points": [{"y",
-//! "afd_max", "afm_max", "x_at_afd_max", "x_at_afm_max", ...}], "contact_lost",
-//! "error_estimate", ...}`, where `x` is the load position / `a`, `y` is `y/b`
-//! and forces are `R/(Mg)`. Beside each amplification factor stand the
-//! dynamic extremes and the static extreme it divides, in the config's
-//! units, and every peak's estimated error (`*_error`, same units). An AF
-//! whose static extreme is negligible is `null`.
+//! `{"interaction_force": {"max", "min", "x_at_max", "x_at_min", "max_error",
+//! "min_error"}, "points": [{"y", "afd_max", "afm_max", "x_at_afd_max", ...}],
+//! "axles": [...], "error_estimate", "truncation_estimate", "step", ...}`,
+//! where `x` is the front axle's position over `a` (for the paper's load,
+//! the load's), `y` is `y/b` at midspan, and forces are over the weight (an
+//! axle's over its static load): `R/(Mg)` for the paper's load. Beside each
+//! amplification factor stand the dynamic extremes and the static extreme
+//! it divides, in the config's units, and every peak's estimated error
+//! (`*_error`, same units). An AF whose static extreme is negligible is
+//! `null`.
 
-use crate::coupled::{AxleSummary, VehicleInfo};
-use crate::crossing::{Crossing, Peak, RunResult, SprungMass};
+use crate::engine::{Crossing, CrossingRun, Maximum, NEGLIGIBLE_STATIC, side_name};
 use serde::{Deserialize, Serialize};
 
-/// Peaks of the interaction force `R/(Mg)`.
+/// Peaks of the interaction force: the total of the wheel forces over the
+/// weight, `R/(Mg)` for the paper's load.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ForceSummary {
-    /// Largest `R/(Mg)`.
+    /// Largest.
     pub max: f64,
-    /// Smallest `R/(Mg)`.
+    /// Smallest.
     pub min: f64,
-    /// Load position `x/a` of the largest.
+    /// The front axle's position over `a` at the largest.
     pub x_at_max: f64,
-    /// Load position `x/a` of the smallest.
+    /// At the smallest.
     pub x_at_min: f64,
     /// Estimated error of `max`.
     pub max_error: f64,
@@ -40,17 +44,18 @@ pub struct PointSummary {
     pub afd_max: Option<f64>,
     /// Largest moment amplification factor.
     pub afm_max: Option<f64>,
-    /// Load position `x/a` of `afd_max`.
+    /// Where the extreme `afd_max` divides is: the largest deflection, or
+    /// the smallest where the static extreme is negative.
     pub x_at_afd_max: Option<f64>,
-    /// Load position `x/a` of `afm_max`.
+    /// Likewise for `afm_max`.
     pub x_at_afm_max: Option<f64>,
-    /// The static extreme `δ_D` that normalises AFD.
+    /// The static extreme as a coefficient under the weight, `S_D D_x/(W a²)`.
     pub static_delta_d: f64,
-    /// The static extreme `δ_M` that normalises AFM.
+    /// `S_M / W`.
     pub static_delta_m: f64,
-    /// The static extreme deflection under the weight, `M g a² δ_D / D_x`.
+    /// The quasi-static crossing's signed extreme deflection `S_D`.
     pub static_deflection: f64,
-    /// The static extreme moment under the weight, `M g δ_M` (per unit width).
+    /// Its signed extreme moment `S_M` (per unit width).
     pub static_moment: f64,
     /// Largest dynamic deflection `W`.
     pub deflection_max: f64,
@@ -60,13 +65,13 @@ pub struct PointSummary {
     pub moment_max: f64,
     /// Smallest dynamic moment.
     pub moment_min: f64,
-    /// Load position `x/a` of `deflection_max`.
+    /// Where `deflection_max` is.
     pub x_at_deflection_max: f64,
-    /// Load position `x/a` of `deflection_min`.
+    /// Where `deflection_min` is.
     pub x_at_deflection_min: f64,
-    /// Load position `x/a` of `moment_max`.
+    /// Where `moment_max` is.
     pub x_at_moment_max: f64,
-    /// Load position `x/a` of `moment_min`.
+    /// Where `moment_min` is.
     pub x_at_moment_min: f64,
     /// Estimated error of `afd_max`.
     pub afd_max_error: Option<f64>,
@@ -82,61 +87,209 @@ pub struct PointSummary {
     pub moment_min_error: f64,
 }
 
+/// The vehicle as run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VehicleInfo {
+    /// `vehicle.preset`, if any.
+    pub preset: Option<String>,
+    /// Its weight, in the config's force units.
+    pub weight: f64,
+    /// The degrees of freedom (none for a moving constant force).
+    pub dofs: Vec<String>,
+    /// Undamped, on a rigid road, ascending.
+    pub frequencies_hz: Vec<f64>,
+}
+
+/// One axle's forces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxleSummary {
+    /// Distance behind the front axle.
+    pub position: f64,
+    /// Its static load.
+    pub static_load: f64,
+    /// Largest force over the static load, on the deck.
+    pub force_max: f64,
+    /// Smallest.
+    pub force_min: f64,
+    /// Where (the front axle's position over `a`).
+    pub x_at_force_max: f64,
+    /// Where.
+    pub x_at_force_min: f64,
+    /// Error estimates.
+    pub force_max_error: f64,
+    /// Error estimates.
+    pub force_min_error: f64,
+    /// Its wheels' flights over the whole run, approach included (none
+    /// under `solver.contact = "linear"`).
+    pub flights: Vec<FlightSummary>,
+}
+
+/// One flight of one wheel: where the front axle is (over `a`) when the
+/// wheel lifts off and lands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlightSummary {
+    /// The front axle's position over `a` at lift-off.
+    pub x_start: f64,
+    /// At landing; null when the wheel is still off the ground at the
+    /// run's end.
+    pub x_end: Option<f64>,
+    /// The largest gap between the tyre and the ground, m, at the samples.
+    pub max_gap: f64,
+    /// The wheel: `"left"` (`+y`), `"right"` or `"centre"`.
+    pub wheel: String,
+    /// The error estimate of `x_start` and `x_end`, over `a`: three times
+    /// their difference from the companion's.
+    pub x_error: f64,
+}
+
 /// The summary of one crossing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
-    /// `R/(Mg)` peaks.
-    pub interaction_force: ForceSummary,
-    /// Per output point.
-    pub points: Vec<PointSummary>,
-    /// Whether `R < 0` somewhere: the wheel would leave the deck, which the
-    /// linear model ignores.
-    pub contact_lost: bool,
-    /// The first load position `x/a` with `R < 0`, if any.
-    pub x_at_contact_lost: Option<f64>,
-    /// The number of times a wheel left the ground (always 0 under
-    /// `solver.contact = "linear"`).
-    #[serde(default)]
-    pub flights: usize,
-    /// The largest estimated error of any peak, relative to the peak (or to
-    /// its unit, the weight or the static extreme, when that is larger).
-    pub error_estimate: f64,
-    /// `solver.max_error`: the bound `error_estimate` was held to.
-    pub error_bound: f64,
+    /// `title`.
+    pub title: Option<String>,
     /// `"plate"` or `"beam"`.
     pub model: String,
     /// Retained modes.
     pub modes: usize,
-    /// Accepted integration steps.
+    /// The harmonics along the span they belong to.
+    pub harmonics: Vec<u32>,
+    /// The most modes retained of one harmonic.
+    pub modes_per_harmonic: u32,
+    /// The integrator of the reported run.
+    pub integrator: String,
+    /// Its fixed step as a fraction of the shortest period, as `solver.step`
+    /// is given; null for the adaptive pair.
+    pub step: Option<f64>,
+    /// The same step in the config's time unit.
+    pub step_s: Option<f64>,
+    /// `solver.tolerance` of the adaptive pair; null at a fixed step.
+    pub tolerance: Option<f64>,
+    /// How many times the engine halved the step to meet `solver.max_error`.
+    pub refinements: usize,
+    /// Accepted steps of the reported run.
     pub steps: usize,
+    /// Accepted steps of its companion (at half the step, or a sixteenth
+    /// of the tolerance).
+    pub companion_steps: usize,
+    /// The largest estimated integration error of any peak over its scale
+    /// (`docs/model.md` §8).
+    pub error_estimate: f64,
+    /// `solver.max_error`: the bound `error_estimate` was held to.
+    pub error_bound: f64,
+    /// The largest estimated change of any peak over its scale from the
+    /// retained modes to a richer set (`docs/model.md` §8.3).
+    pub truncation_estimate: f64,
+    /// The total contact force over the weight.
+    pub interaction_force: ForceSummary,
+    /// Per output point.
+    pub points: Vec<PointSummary>,
     /// Each axle's forces over its static load while on the deck; for the
-    /// paper's sprung mass its one axle, `R/(Mg)`.
+    /// paper's load its one axle, `R/(Mg)`.
     pub axles: Vec<AxleSummary>,
-    /// The vehicle: its weight, degrees of freedom and undamped frequencies
-    /// on a rigid road (cycles per unit of the config's time).
+    /// The vehicle.
     pub vehicle: VehicleInfo,
+    /// `solver.contact`: `"linear"` or `"unilateral"`.
+    pub contact: String,
+    /// Whether a wheel's linear contact force went below 0.
+    pub contact_lost: bool,
+    /// The front axle's position over `a` where first.
+    pub x_at_contact_lost: Option<f64>,
+    /// The number of flights over all wheels.
+    pub flights: usize,
+    /// The peak whose relative estimate is largest.
+    #[serde(skip)]
+    pub worst: String,
+}
+
+/// What the summary records beside the run.
+#[derive(Debug, Clone)]
+pub struct Context {
+    /// `title`.
+    pub title: Option<String>,
+    /// `solver.max_error`.
+    pub max_error: f64,
+    /// The truncation estimate, over the scales.
+    pub truncation: f64,
 }
 
 impl Summary {
-    /// One line per amplification factor that is null, naming the point and
-    /// why: its static extreme is negligible beside `largest`, the largest
-    /// `(|δ_D|, |δ_M|)` among the points and the lane's centre
-    /// ([`crate::crossing::NEGLIGIBLE_STATIC`]).
-    pub fn null_amplifications(&self, largest: (f64, f64)) -> Vec<String> {
+    /// The summary of `run`, a crossing of `crossing`.
+    pub fn new(crossing: &Crossing, run: &CrossingRun, context: Context) -> Self {
+        let layout = crossing.layout();
+        let system = &crossing.system;
+        let x_of = |t: f64| (system.start + system.speed * t) / system.span;
+        let extreme = |k: usize, negate: bool| {
+            let m: &Maximum = &run.maxima[k];
+            Extreme {
+                value: if negate { -m.value } else { m.value },
+                x: x_of(m.t),
+                error: run.estimate.errors[k],
+            }
+        };
+        let (max, min) = (extreme(0, false), extreme(1, true));
+        let d = &run.discretisation;
+        let modes = &crossing.deck.modes;
+        let mut harmonics: Vec<u32> = modes.ids.iter().map(|id| id.0).collect();
+        harmonics.sort_unstable();
+        harmonics.dedup();
+        Self {
+            title: context.title,
+            model: crossing.deck.model.to_string(),
+            modes: system.modes(),
+            harmonics,
+            modes_per_harmonic: modes.ids.iter().map(|id| id.1).max().unwrap_or(0),
+            integrator: d.scheme.name().to_string(),
+            step: d.step_fraction,
+            step_s: d.step,
+            tolerance: d.tolerance,
+            refinements: d.refinements,
+            steps: run.steps.0,
+            companion_steps: run.steps.1,
+            error_estimate: run.estimate.relative,
+            error_bound: context.max_error,
+            truncation_estimate: context.truncation,
+            interaction_force: ForceSummary {
+                max: max.value,
+                min: min.value,
+                x_at_max: max.x,
+                x_at_min: min.x,
+                max_error: max.error,
+                min_error: min.error,
+            },
+            points: (0..layout.points)
+                .map(|i| point_summary(crossing, i, &extreme))
+                .collect(),
+            axles: axles(crossing, run, &extreme),
+            vehicle: vehicle_info(crossing),
+            contact: match crossing.contact {
+                crate::config::Contact::Linear => "linear",
+                crate::config::Contact::Unilateral => "unilateral",
+            }
+            .into(),
+            contact_lost: run.contact_lost.is_some(),
+            x_at_contact_lost: run.contact_lost.map(x_of),
+            flights: run.estimate.flights.len(),
+            worst: run.estimate.worst.clone(),
+        }
+    }
+
+    /// One line per point whose factors are null, naming it and why: its
+    /// static extreme is negligible beside the largest among the points and
+    /// the vehicle's centre line ([`NEGLIGIBLE_STATIC`]).
+    pub fn null_amplifications(&self) -> Vec<String> {
         let mut notes = Vec::new();
         for p in &self.points {
-            for (name, quantity, value, statics, top) in [
-                ("AFD", "deflection", p.afd_max, p.static_delta_d, largest.0),
-                ("AFM", "moment", p.afm_max, p.static_delta_m, largest.1),
+            for (name, quantity, value, statics) in [
+                ("AFD", "deflection", p.afd_max, p.static_deflection),
+                ("AFM", "moment", p.afm_max, p.static_moment),
             ] {
                 if value.is_none() {
                     notes.push(format!(
                         "at y/b = {} the static extreme of the {quantity} ({statics:.3e}) is \
-                         negligible, below {:e} of the largest among the points and the lane's \
-                         centre ({top:.3e}): {name} is not a number there (null); its dynamic \
-                         extremes are reported",
-                        p.y,
-                        crate::crossing::NEGLIGIBLE_STATIC
+                         zero or below {NEGLIGIBLE_STATIC:e} of the largest among the points and \
+                         the vehicle's centre line: {name} is not a number there (null); its \
+                         dynamic extremes are reported",
+                        p.y
                     ));
                 }
             }
@@ -144,95 +297,145 @@ impl Summary {
         notes
     }
 
-    /// The summary of `result`, the crossing of `vehicle`, held to
-    /// `error_bound`.
-    pub fn new(
-        crossing: &Crossing,
-        result: &RunResult,
-        vehicle: &SprungMass,
-        error_bound: f64,
-    ) -> Self {
-        let (deflection_unit, moment_unit) = crossing.physical_units(result.weight);
-        Self {
-            interaction_force: ForceSummary {
-                max: result.force_max.value,
-                min: result.force_min.value,
-                x_at_max: result.force_max.x,
-                x_at_min: result.force_min.x,
-                max_error: result.force_max.error,
-                min_error: result.force_min.error,
-            },
-            points: result
-                .points
-                .iter()
-                .zip(&crossing.statics)
-                .map(|(p, s)| {
-                    let d = |peak: &Peak| peak.value * deflection_unit;
-                    let m = |peak: &Peak| peak.value * moment_unit;
-                    PointSummary {
-                        y: p.y,
-                        afd_max: p.afd.map(|a| a.value),
-                        afm_max: p.afm.map(|a| a.value),
-                        x_at_afd_max: p.afd.map(|a| a.x),
-                        x_at_afm_max: p.afm.map(|a| a.x),
-                        static_delta_d: s.deflection_extreme.value,
-                        static_delta_m: s.moment_extreme.value,
-                        static_deflection: s.deflection_extreme.value * deflection_unit,
-                        static_moment: s.moment_extreme.value * moment_unit,
-                        deflection_max: d(&p.deflection_max),
-                        deflection_min: d(&p.deflection_min),
-                        moment_max: m(&p.moment_max),
-                        moment_min: m(&p.moment_min),
-                        x_at_deflection_max: p.deflection_max.x,
-                        x_at_deflection_min: p.deflection_min.x,
-                        x_at_moment_max: p.moment_max.x,
-                        x_at_moment_min: p.moment_min.x,
-                        afd_max_error: p.afd.map(|a| a.error),
-                        afm_max_error: p.afm.map(|a| a.error),
-                        deflection_max_error: p.deflection_max.error * deflection_unit,
-                        deflection_min_error: p.deflection_min.error * deflection_unit,
-                        moment_max_error: p.moment_max.error * moment_unit,
-                        moment_min_error: p.moment_min.error * moment_unit,
-                    }
-                })
-                .collect(),
-            contact_lost: result.contact_lost_at.is_some(),
-            x_at_contact_lost: result.contact_lost_at,
-            flights: 0,
-            error_estimate: result.error_estimate,
-            error_bound,
-            model: crossing.model_name().into(),
-            modes: crossing.basis.terms.len(),
-            steps: result.steps,
-            axles: vec![AxleSummary {
-                position: 0.0,
-                static_load: result.weight,
-                force_max: result.force_max.value,
-                force_min: result.force_min.value,
-                x_at_force_max: result.force_max.x,
-                x_at_force_min: result.force_min.x,
-                force_max_error: result.force_max.error,
-                force_min_error: result.force_min.error,
-                flights: Vec::new(),
-            }],
-            vehicle: sprung_mass_info(vehicle, result.weight),
-        }
+    /// The largest axle force over its static load.
+    pub fn axle_force_max(&self) -> f64 {
+        self.axles
+            .iter()
+            .map(|a| a.force_max)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
-/// The paper's sprung mass as a vehicle: one bounce at `sqrt(k/M)/2π`, or
-/// no degree of freedom for a moving constant force.
-fn sprung_mass_info(vehicle: &SprungMass, weight: f64) -> VehicleInfo {
-    let (dofs, frequencies_hz) = if vehicle.omega2 > 0.0 {
-        let hz = vehicle.omega2.sqrt() / (2.0 * std::f64::consts::PI);
-        (vec!["body 0 bounce".to_string()], vec![hz])
-    } else {
-        (Vec::new(), Vec::new())
-    };
+/// One extreme with where it happens and its error estimate.
+#[derive(Debug, Clone, Copy)]
+struct Extreme {
+    value: f64,
+    x: f64,
+    error: f64,
+}
+
+fn axles(
+    crossing: &Crossing,
+    run: &CrossingRun,
+    extreme: &dyn Fn(usize, bool) -> Extreme,
+) -> Vec<AxleSummary> {
+    let layout = crossing.layout();
+    let system = &crossing.system;
+    let x_of = |t: f64| (system.start + system.speed * t) / system.span;
+    (0..layout.axles)
+        .map(|j| {
+            let k = layout.axle(j);
+            let (max, min) = (extreme(k, false), extreme(k + 1, true));
+            let flights = run
+                .estimate
+                .flights
+                .iter()
+                .filter(|(f, _)| system.wheels[f.wheel].axle == j)
+                .map(|&(f, error)| FlightSummary {
+                    x_start: x_of(f.start),
+                    x_end: f.end.map(x_of),
+                    max_gap: f.max_gap,
+                    wheel: side_name(system.wheels[f.wheel].side).into(),
+                    x_error: error * system.speed / system.span,
+                })
+                .collect();
+            AxleSummary {
+                position: crossing.vehicle.axle_positions[j],
+                static_load: crossing.axle_loads[j],
+                force_max: max.value,
+                force_min: min.value,
+                x_at_force_max: max.x,
+                x_at_force_min: min.x,
+                force_max_error: max.error,
+                force_min_error: min.error,
+                flights,
+            }
+        })
+        .collect()
+}
+
+fn vehicle_info(crossing: &Crossing) -> VehicleInfo {
+    let model = &crossing.vehicle.model;
     VehicleInfo {
-        preset: None,
-        weight,
-        dofs,
-        frequencies_hz,
+        preset: crossing.vehicle.preset.clone(),
+        weight: model.weight,
+        dofs: model.dofs.iter().map(ToString::to_string).collect(),
+        frequencies_hz: model.frequencies_hz(),
     }
+}
+
+fn point_summary(
+    crossing: &Crossing,
+    i: usize,
+    extreme: &dyn Fn(usize, bool) -> Extreme,
+) -> PointSummary {
+    let k = crossing.layout().point(i);
+    let (deflection, moment) = crossing.references[i];
+    let (largest_d, largest_m) = crossing.largest_statics;
+    let factor = |reference: f64, largest: f64, max: Extreme, min: Extreme| {
+        let meaningful = reference != 0.0 && reference.abs() > NEGLIGIBLE_STATIC * largest;
+        if !meaningful {
+            return (None, None, None);
+        }
+        let chosen = if reference > 0.0 { max } else { min };
+        (
+            Some(chosen.value / reference),
+            Some(chosen.error / reference.abs()),
+            Some(chosen.x),
+        )
+    };
+    let (wmax, wmin, mmax, mmin) = (
+        extreme(k, false),
+        extreme(k + 1, true),
+        extreme(k + 2, false),
+        extreme(k + 3, true),
+    );
+    let (afd, afd_error, x_afd) = factor(deflection.value, largest_d, wmax, wmin);
+    let (afm, afm_error, x_afm) = factor(moment.value, largest_m, mmax, mmin);
+    let weight = crossing.system.weight;
+    PointSummary {
+        y: crossing.deck.points[i],
+        afd_max: afd,
+        afm_max: afm,
+        x_at_afd_max: x_afd,
+        x_at_afm_max: x_afm,
+        static_delta_d: deflection.value / (weight * crossing.deck.deflection_unit),
+        static_delta_m: moment.value / weight,
+        static_deflection: deflection.value,
+        static_moment: moment.value,
+        deflection_max: wmax.value,
+        deflection_min: wmin.value,
+        moment_max: mmax.value,
+        moment_min: mmin.value,
+        x_at_deflection_max: wmax.x,
+        x_at_deflection_min: wmin.x,
+        x_at_moment_max: mmax.x,
+        x_at_moment_min: mmin.x,
+        afd_max_error: afd_error,
+        afm_max_error: afm_error,
+        deflection_max_error: wmax.error,
+        deflection_min_error: wmin.error,
+        moment_max_error: mmax.error,
+        moment_min_error: mmin.error,
+    }
+}
+
+/// Runs `crossing` (the crossing of `scenario`), recording at most `record`
+/// samples, and makes its summary: exit 3 when an estimate exceeds
+/// `solver.max_error` and the engine cannot refine further, or the user's
+/// step or tolerance is too coarse for it.
+pub fn summarise(
+    crossing: &Crossing,
+    scenario: &crate::config::Scenario,
+    record: Option<usize>,
+) -> Result<(Summary, Vec<crate::engine::VehicleSample>), crate::Error> {
+    let max_error = scenario.solver.max_error;
+    let mut run = crossing.run(record, max_error)?;
+    let context = Context {
+        title: scenario.title.clone(),
+        max_error,
+        truncation: 0.0,
+    };
+    let samples = std::mem::take(&mut run.samples);
+    Ok((Summary::new(crossing, &run, context), samples))
 }

@@ -14,9 +14,8 @@
 
 use crate::Error;
 use crate::config::{self, Scenario};
-use crate::coupled::VehicleCrossing;
-use crate::crossing::{Crossing, RunOptions};
-use crate::summary::Summary;
+use crate::engine::{Crossing, Deck, setup};
+use crate::summary::{Summary, summarise};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -269,49 +268,37 @@ pub struct CaseOutcome {
     pub axle_force_max: Option<f64>,
 }
 
-/// What determines the shared set-up of a case.
-fn setup_key(s: &Scenario) -> String {
-    format!(
-        "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}|{:?}",
-        s.plate,
-        s.model,
-        s.load.lane,
-        s.load.patch,
-        s.output.points,
-        s.solver.harmonics,
-        s.solver.modes_per_harmonic,
-        s.solver.series_tolerance
-    )
-}
-
 /// The set-ups built so far, shared by the cases that need them; forgotten
 /// wholesale past [`SETUP_CACHE`] entries, so memory stays bounded.
 #[derive(Default)]
 struct Setups {
-    built: HashMap<String, Arc<Result<Crossing, CaseFailure>>>,
-    /// Multi-axle crossings on a level road, by everything but the road.
-    vehicles: HashMap<String, Arc<Result<VehicleCrossing, CaseFailure>>>,
+    /// Decks, by [`setup::deck_key`].
+    decks: HashMap<String, Arc<Result<Arc<Deck>, CaseFailure>>>,
+    /// Crossings on a level road, by everything but the road, for the
+    /// cases on a rough road: each lays its own road over the shared one.
+    level: HashMap<String, Arc<Result<Crossing, CaseFailure>>>,
 }
 
-/// A multi-axle case's set-up key: the whole scenario but its `[road]`,
-/// which each case lays over the shared set-up (and the resolved TOML,
-/// which holds the road too). Numbers print in their shortest round-trip
-/// form, so equal keys mean equal scenarios.
-fn vehicle_key(s: &Scenario) -> String {
+/// A case's deck key, or the error that fails it.
+fn deck_key(s: &Scenario) -> String {
+    setup::deck_key(s).unwrap_or_else(|e| format!("unbuildable: {e}"))
+}
+
+/// A rough-road case's set-up key: the whole scenario but its `[road]`
+/// (and the resolved TOML, which holds the road too). Numbers print in
+/// their shortest round-trip form, so equal keys mean equal scenarios.
+fn level_key(s: &Scenario) -> String {
     let mut level = s.clone();
     level.road = None;
     level.resolved.clear();
     format!("{level:?}")
 }
 
-/// The set-up of a multi-axle case, on a level road.
-fn vehicle_setup(
-    s: &Scenario,
-    config: &crate::config::VehicleConfig,
-) -> Result<VehicleCrossing, CaseFailure> {
-    let mut level = s.clone();
-    level.road = None;
-    VehicleCrossing::new(&level, config, s.solver.integration).map_err(CaseFailure::from)
+/// Whether a case lays its own road over a shared level crossing.
+fn rough(s: &Scenario) -> bool {
+    s.road
+        .as_ref()
+        .is_some_and(crate::config::RoadConfig::is_rough)
 }
 
 /// Set-ups remembered at most.
@@ -344,25 +331,31 @@ fn build_missing<T: Send + Sync>(
 }
 
 impl Setups {
-    /// Builds (in parallel) the set-ups of `scenarios` not yet known: the
-    /// paper's crossing's, and a multi-axle case's on a level road.
+    /// Builds (in parallel) the decks of `scenarios` not yet known, then the
+    /// level crossings of those on a rough road.
     fn prepare(&mut self, scenarios: &[&Scenario]) {
-        let (vehicles, papers): (Vec<&Scenario>, Vec<&Scenario>) =
-            scenarios.iter().partition(|s| multi_axle(s).is_some());
-        build_missing(&mut self.built, &papers, setup_key, &|s| {
-            Crossing::new(s).map_err(CaseFailure::from)
+        build_missing(&mut self.decks, scenarios, deck_key, &|s| {
+            setup::deck(s).map(Arc::new).map_err(CaseFailure::from)
         });
-        build_missing(&mut self.vehicles, &vehicles, vehicle_key, &|s| {
-            vehicle_setup(s, multi_axle(s).expect("a multi-axle case"))
+        let rough: Vec<&Scenario> = scenarios.iter().copied().filter(|s| rough(s)).collect();
+        let decks = &self.decks;
+        build_missing(&mut self.level, &rough, level_key, &|s| {
+            let mut level = s.clone();
+            level.road = None;
+            let deck = decks[&deck_key(s)].as_ref().clone()?;
+            setup::crossing_on(deck, &level).map_err(CaseFailure::from)
         });
     }
 
-    fn vehicle(&self, scenario: &Scenario) -> Arc<Result<VehicleCrossing, CaseFailure>> {
-        self.vehicles[&vehicle_key(scenario)].clone()
-    }
-
-    fn get(&self, scenario: &Scenario) -> Arc<Result<Crossing, CaseFailure>> {
-        self.built[&setup_key(scenario)].clone()
+    /// The crossing of `scenario`.
+    fn crossing(&self, scenario: &Scenario) -> Result<Crossing, CaseFailure> {
+        if rough(scenario) {
+            let level = self.level[&level_key(scenario)].as_ref().as_ref();
+            let surface = crate::surface::build(scenario).map_err(CaseFailure::from)?;
+            return level.map(|c| c.on_road(surface)).map_err(Clone::clone);
+        }
+        let deck = self.decks[&deck_key(scenario)].as_ref().clone()?;
+        setup::crossing_on(deck, scenario).map_err(CaseFailure::from)
     }
 }
 
@@ -445,31 +438,12 @@ fn run_case(
             };
         }
     };
-    let (result, axle_force_max) = match multi_axle(&scenario) {
-        Some(config) => match setups
-            .vehicle(&scenario)
-            .as_ref()
-            .as_ref()
-            .map_err(Clone::clone)
-            .and_then(|smooth| {
-                crate::commands::run_vehicle::compute_on(smooth, &scenario, config)
-                    .map_err(CaseFailure::from)
-            }) {
-            Ok(s) => {
-                let (dx, span) = (scenario.plate.dx(), scenario.plate.span());
-                (Ok(s.as_sweep_summary(dx, span)), Some(s.axle_force_max()))
-            }
-            Err(failure) => (Err(failure), None),
-        },
-        None => {
-            let result = match setups.get(&scenario).as_ref() {
-                Ok(crossing) => summary(crossing, &scenario).map_err(CaseFailure::from),
-                Err(failure) => Err(failure.clone()),
-            };
-            let axle = result.as_ref().ok().map(|s| s.interaction_force.max);
-            (result, axle)
-        }
-    };
+    let result = setups.crossing(&scenario).and_then(|crossing| {
+        summarise(&crossing, &scenario, None)
+            .map(|(summary, _)| summary)
+            .map_err(CaseFailure::from)
+    });
+    let axle_force_max = result.as_ref().ok().map(Summary::axle_force_max);
     CaseOutcome {
         index,
         values,
@@ -477,20 +451,4 @@ fn run_case(
         result,
         axle_force_max,
     }
-}
-
-/// The `[vehicle]` of a scenario that runs the multi-axle crossing.
-pub fn multi_axle(scenario: &Scenario) -> Option<&crate::config::VehicleConfig> {
-    match (&scenario.vehicle, scenario.load.vehicle) {
-        (Some(config), None) if config.speed.is_some() => Some(config),
-        _ => None,
-    }
-}
-
-fn summary(crossing: &Crossing, s: &Scenario) -> Result<Summary, Error> {
-    let vehicle = s.sprung_load()?;
-    let sprung = crossing.sprung_mass(&vehicle, s.load.g);
-    let result = crossing.run(&sprung, &RunOptions::of(s, false))?;
-    result.check(s.solver.max_error, s.solver.integration)?;
-    Ok(Summary::new(crossing, &result, &sprung, s.solver.max_error))
 }

@@ -7,8 +7,8 @@
 mod common;
 
 use bridgedyn::config;
-use bridgedyn::coupled::VehicleCrossing;
-use bridgedyn::coupled::contact::Flight;
+use bridgedyn::engine::contact::Flight;
+use bridgedyn::engine::setup;
 use common::json_doc;
 use serde_json::Value;
 use std::f64::consts::PI;
@@ -200,8 +200,8 @@ fn energy_is_conserved_across_flights_and_landings() {
     let set = on_the_approach(drop, &extra);
     let scenario = config::load(Path::new(TRUCK), &set).unwrap();
     let config = scenario.vehicle.as_ref().unwrap();
-    let crossing = VehicleCrossing::new(&scenario, config, scenario.solver.integration).unwrap();
-    let run = crossing.run(Some(10_000_000)).unwrap();
+    let crossing = setup::crossing(&scenario).unwrap();
+    let run = crossing.run(Some(10_000_000), 1.0).unwrap();
     let vehicle = vehicle::Vehicle::new(&config.description, config.g).unwrap();
     let rear = vehicle
         .wheels
@@ -223,6 +223,7 @@ fn energy_is_conserved_across_flights_and_landings() {
         .iter()
         .fold((f64::MAX, f64::MIN), |(lo, hi), &e| (lo.min(e), hi.max(e)));
     let flights_on_approach = run
+        .estimate
         .flights
         .iter()
         .filter(|(f, _)| {
@@ -275,18 +276,16 @@ fn fig11_flies_where_the_linear_force_crosses_zero_and_not_before() {
     assert_eq!(number(&unilateral["x_at_contact_lost"]), start);
 
     let scenario = config::load(Path::new(FIG11_VEHICLE), &[]).unwrap();
-    let config = scenario.vehicle.as_ref().unwrap();
-    let flying = VehicleCrossing::new(&scenario, config, scenario.solver.integration).unwrap();
+    let flying = setup::crossing(&scenario).unwrap();
     let mut linear_scenario = scenario.clone();
     linear_scenario.solver.contact = config::Contact::Linear;
-    let linear =
-        VehicleCrossing::new(&linear_scenario, config, scenario.solver.integration).unwrap();
+    let linear = setup::crossing(&linear_scenario).unwrap();
     let (a, b) = (
-        flying.run(Some(100_000)).unwrap(),
-        linear.run(Some(100_000)).unwrap(),
+        flying.run(Some(100_000), 1.0).unwrap(),
+        linear.run(Some(100_000), 1.0).unwrap(),
     );
-    let t_lift = a.flights[0].0.start;
-    let before = |s: &&bridgedyn::coupled::VehicleSample| s.t < t_lift;
+    let t_lift = a.estimate.flights[0].0.start;
+    let before = |s: &&bridgedyn::engine::VehicleSample| s.t < t_lift;
     let (ours, theirs): (Vec<_>, Vec<_>) = (
         a.samples.iter().filter(before).collect(),
         b.samples.iter().filter(before).collect(),
@@ -311,10 +310,9 @@ fn fig11_flies_where_the_linear_force_crosses_zero_and_not_before() {
 /// The flights of a run with every field, for the grazing cases.
 fn run_flights(set: &[String]) -> (Vec<(Flight, f64)>, usize) {
     let scenario = config::load(Path::new(SPRUNG), set).unwrap();
-    let config = scenario.vehicle.as_ref().unwrap();
-    let crossing = VehicleCrossing::new(&scenario, config, scenario.solver.integration).unwrap();
-    let run = crossing.run(None).unwrap();
-    (run.flights, run.steps.0)
+    let crossing = setup::crossing(&scenario).unwrap();
+    let run = crossing.run(None, 1.0).unwrap();
+    (run.estimate.flights, run.steps.0)
 }
 
 /// Wheels that graze the ground. Dropping off a step a hair deeper than

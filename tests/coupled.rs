@@ -2,9 +2,8 @@
 //! identities: the energy balance of an undamped crossing, and the symmetry
 //! of a beam, which cannot roll a vehicle, against a plate, which does.
 
-use bridgedyn::bridge::LaneModes;
 use bridgedyn::config::{self, Scenario};
-use bridgedyn::coupled::{MultiAxleSystem, integrate_crossing};
+use bridgedyn::engine::{Crossing, MultiAxleSystem, integrate_crossing, setup};
 use rkn::{Flow, Step, StepControl, tableau::DEP_RKN64, tableau::RKN4};
 
 const FULL_CAR: &str = "configs/vehicles/full-car.toml";
@@ -14,13 +13,8 @@ fn scenario(overrides: &[&str]) -> Scenario {
     config::load(std::path::Path::new(FULL_CAR), &overrides).unwrap()
 }
 
-fn system(scenario: &Scenario) -> MultiAxleSystem {
-    let config = scenario.vehicle.as_ref().unwrap();
-    let speed = match config.speed {
-        Some(config::VehicleSpeed::Physical(v)) => v,
-        other => panic!("{other:?}"),
-    };
-    MultiAxleSystem::new(scenario, config, speed, &|p| vec![0.0; p.len()]).unwrap()
+fn crossing(scenario: &Scenario) -> Crossing {
+    setup::crossing(scenario).unwrap()
 }
 
 /// The 7-point Gauss-Legendre rule on [0, 1].
@@ -81,12 +75,10 @@ fn an_undamped_crossing_balances_its_energy() {
         "vehicle.axle.1.tyre_damping=0",
     ];
     let scenario = scenario(&undamped);
-    let system = system(&scenario);
+    let crossing = crossing(&scenario);
+    let system = &crossing.system;
     let config = scenario.vehicle.as_ref().unwrap();
-    let lanes: Vec<f64> = system.wheels.iter().map(|w| w.lane).collect();
-    let modal_mass = LaneModes::build(&scenario, &lanes, config.patch)
-        .unwrap()
-        .modal_mass;
+    let modal_mass = crossing.deck.modes.modal_mass.clone();
     let vehicle = vehicle::Vehicle::new(&config.description, config.g).unwrap();
     let n = system.modes();
     let energy = |t: f64, q: &[f64], v: &[f64]| {
@@ -120,7 +112,7 @@ fn an_undamped_crossing_balances_its_energy() {
         for (x, w) in rule {
             let t = step.t0 + x * h;
             step.interpolate(t, &mut q, &mut v);
-            work += w * h * horizontal_power(&system, t, &q, &v);
+            work += w * h * horizontal_power(system, t, &q, &v);
         }
         let (stored, gravity) = energy(step.t1, step.q1, step.v1);
         largest = largest.max(stored.abs()).max(gravity.abs());
@@ -129,7 +121,7 @@ fn an_undamped_crossing_balances_its_energy() {
         Flow::Continue
     };
     let control = StepControl::tolerance(1e-11);
-    integrate_crossing(&system, &DEP_RKN64, control, &mut observer).unwrap();
+    integrate_crossing(system, &DEP_RKN64, control, &mut observer).unwrap();
     assert!(
         largest > 0.0 && largest_work > 1e-4 * largest,
         "{largest}, {largest_work}"
@@ -144,7 +136,8 @@ fn an_undamped_crossing_balances_its_energy() {
 /// The largest `|F₊ − F₋|` over the crossing, relative to the static wheel
 /// load, and the largest `|θ|` of the body's roll.
 fn track_difference(scenario: &Scenario) -> (f64, f64) {
-    let system = system(scenario);
+    let crossing = crossing(scenario);
+    let system = &crossing.system;
     let n = system.modes();
     let config = scenario.vehicle.as_ref().unwrap();
     let vehicle = vehicle::Vehicle::new(&config.description, config.g).unwrap();
@@ -165,7 +158,7 @@ fn track_difference(scenario: &Scenario) -> (f64, f64) {
     };
     // Damped: the fixed-step RKN4 with its velocity stages.
     let control = StepControl::Fixed { step: 2e-4 };
-    integrate_crossing(&system, &RKN4, control, &mut observer).unwrap();
+    integrate_crossing(system, &RKN4, control, &mut observer).unwrap();
     (difference, largest_roll)
 }
 
@@ -209,21 +202,19 @@ fn a_damped_bridge_rings_down_as_its_modes_say() {
         .map(String::from),
     )
     .unwrap();
-    let config = scenario.vehicle.as_ref().unwrap();
-    let speed = 20.0;
-    let zeta = |p: &[f64]| scenario.damping.ratios(p);
-    let system = MultiAxleSystem::new(&scenario, config, speed, &zeta).unwrap();
+    let crossing = crossing(&scenario);
+    let system = &crossing.system;
     let n = system.modes();
     let p: Vec<f64> = system.p2.iter().map(|x| x.sqrt()).collect();
     let ratios = scenario.damping.ratios(&p);
     assert!((ratios[0] - 0.02).abs() < 1e-15 && (ratios[1] - 0.02).abs() < 1e-15);
     assert!(ratios[2] > 0.02, "{ratios:?}");
     let control = StepControl::Fixed { step: 1e-4 };
-    let end = integrate_crossing(&system, &RKN4, control, &mut rkn::Ignore).unwrap();
+    let end = integrate_crossing(system, &RKN4, control, &mut rkn::Ignore).unwrap();
     let off = vec![false; system.wheels.len()];
-    let free = bridgedyn::coupled::Segment {
-        system: &system,
-        span: bridgedyn::coupled::Span::grounded(&off, system.end_time() + 1.0),
+    let free = bridgedyn::engine::Segment {
+        system,
+        span: bridgedyn::engine::Span::grounded(&off, system.end_time() + 1.0),
     };
     let tau = 0.5;
     let mut workspace = rkn::Workspace::new(end.q.len(), 4);

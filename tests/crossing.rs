@@ -2,7 +2,8 @@
 //! paper's observations (PHYSICS.md).
 
 use bridgedyn::config::{self, Scenario};
-use bridgedyn::crossing::{Crossing, RunOptions, RunResult};
+use bridgedyn::engine::{Crossing, VehicleSample, setup};
+use bridgedyn::summary::{Summary, summarise};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -12,11 +13,13 @@ fn scenario(config_file: &str, overrides: &[&str]) -> Scenario {
     config::load(&path, &o).unwrap()
 }
 
-fn run(s: &Scenario, record: bool) -> (Crossing, RunResult) {
-    let crossing = Crossing::new(s).unwrap();
-    let vehicle = crossing.sprung_mass(s.load.vehicle.as_ref().unwrap(), s.load.g);
-    let result = crossing.run(&vehicle, &RunOptions::of(s, record)).unwrap();
-    (crossing, result)
+/// The crossing of `s` through the one engine, its summary and (when
+/// `record`) its samples.
+fn run(s: &Scenario, record: bool) -> (Crossing, Summary, Vec<VehicleSample>) {
+    let crossing = setup::crossing(s).unwrap();
+    let (summary, samples) =
+        summarise(&crossing, s, record.then_some(s.output.max_samples)).unwrap();
+    (crossing, summary, samples)
 }
 
 /// Fryba (1972), ch. 1: a constant force P moving at speed v over a simply
@@ -56,16 +59,16 @@ fn beam_moving_force_matches_fryba() {
             "solver.tolerance=1e-12",
         ],
     );
-    let (crossing, result) = run(&s, true);
-    let vehicle = crossing.sprung_mass(s.load.vehicle.as_ref().unwrap(), s.load.g);
-    let weight = vehicle.mass * vehicle.g;
-    let n = crossing.basis.terms.len() as u32;
+    let (crossing, _, samples) = run(&s, true);
+    let vehicle = &crossing.vehicle;
+    let weight = vehicle.model.weight;
+    let n = crossing.system.modes() as u32;
     assert_eq!(n, 5);
     let (mut worst_modal, mut worst_md, mut worst_w, mut worst_m) =
         (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     let (mut scale_phi, mut scale_w, mut scale_m) = (0.0_f64, 0.0_f64, 0.0_f64);
     let dx_per_width = s.plate.dx();
-    for sample in result.samples.iter().step_by(7) {
+    for sample in samples.iter().step_by(7) {
         let t = sample.t;
         for j in 1..=n {
             let exact = fryba_modal(j, t, &s, weight, vehicle.speed);
@@ -101,10 +104,10 @@ fn beam_moving_force_matches_fryba() {
     assert!(worst_w <= 1e-3 * scale_w && worst_m <= 1e-3 * scale_m);
 }
 
-fn largest_deviation_from_one(r: &RunResult) -> f64 {
+fn largest_deviation_from_one(r: &Summary) -> f64 {
     r.points
         .iter()
-        .flat_map(|p| [p.afd.unwrap().value, p.afm.unwrap().value])
+        .flat_map(|p| [p.afd_max.unwrap(), p.afm_max.unwrap()])
         .map(|v| (v - 1.0).abs())
         .fold(0.0, f64::max)
 }
@@ -157,14 +160,12 @@ fn deflection_methods_converge_with_mode_count() {
                 "solver.tolerance=1e-10",
             ],
         );
-        let (_, r) = run(&s, true);
-        let scale = r
-            .samples
+        let (_, _, samples) = run(&s, true);
+        let scale = samples
             .iter()
             .map(|x| x.points[1].deflection.abs())
             .fold(0.0, f64::max);
-        let gap = r
-            .samples
+        let gap = samples
             .iter()
             .map(|x| (x.points[1].deflection - x.points[1].deflection_modal).abs())
             .fold(0.0, f64::max)
@@ -199,12 +200,12 @@ fn paper_scheme_agrees_with_adaptive() {
         with("solver.step=0.05"),
         with("solver.tolerance=1e-11"),
     );
-    let values = |r: &RunResult| -> Vec<f64> {
-        let mut v = vec![r.force_max.value, r.force_min.value];
+    let values = |r: &Summary| -> Vec<f64> {
+        let mut v = vec![r.interaction_force.max, r.interaction_force.min];
         v.extend(
             r.points
                 .iter()
-                .flat_map(|p| [p.afd.unwrap().value, p.afm.unwrap().value]),
+                .flat_map(|p| [p.afd_max.unwrap(), p.afm_max.unwrap()]),
         );
         v
     };
@@ -229,29 +230,27 @@ fn paper_observations_hold_for_fig11() {
             "load.mass_ratio=1.0",
         ],
     );
-    let (_, r) = run(&s, false);
+    let (_, r, _) = run(&s, false);
+    let force = &r.interaction_force;
     // R peaks near 2.3 Mg near the third-quarter point.
     assert!(
-        (2.1..=2.6).contains(&r.force_max.value) && (0.65..=0.85).contains(&r.force_max.x),
-        "{:?}",
-        r.force_max
+        (2.1..=2.6).contains(&force.max) && (0.65..=0.85).contains(&force.x_at_max),
+        "{force:?}"
     );
-    let loaded = r.points[2];
+    let loaded = &r.points[2];
     assert_eq!(loaded.y, 0.45);
     // On the loaded line the peak moment comes with the load at or near
     // midspan, the peak deflection after it has passed.
     assert!(
-        (loaded.afm.unwrap().x - 0.5).abs() <= 0.05 && loaded.afd.unwrap().x > 0.55,
+        (loaded.x_at_afm_max.unwrap() - 0.5).abs() <= 0.05 && loaded.x_at_afd_max.unwrap() > 0.55,
         "{loaded:?}"
     );
     // At the critically stressed point AFM stays below 1.3 for α < 0.2.
-    assert!(loaded.afm.unwrap().value <= 1.3);
+    assert!(loaded.afm_max.unwrap() <= 1.3);
     // Off the loaded line AFD and AFM are practically equal.
     for p in &r.points[..2] {
-        assert!(
-            (p.afd.unwrap().value - p.afm.unwrap().value).abs() <= 0.02 * p.afd.unwrap().value,
-            "{p:?}"
-        );
+        let (afd, afm) = (p.afd_max.unwrap(), p.afm_max.unwrap());
+        assert!((afd - afm).abs() <= 0.02 * afd, "{p:?}");
     }
 }
 
@@ -273,6 +272,6 @@ fn beam_model_matches_a_plate_of_beam_modes() {
     beam_overrides.push("bridge.model=beam");
     let beam = run(&scenario("configs/slab.toml", &beam_overrides), false).1;
     // n = 1 of each harmonic is the rigid-in-y beam mode when D1 = 0.
-    assert!((plate.force_max.value - beam.force_max.value).abs() <= 1e-9);
-    assert!((plate.force_min.value - beam.force_min.value).abs() <= 1e-9);
+    let (p, b) = (&plate.interaction_force, &beam.interaction_force);
+    assert!((p.max - b.max).abs() <= 1e-9 && (p.min - b.min).abs() <= 1e-9);
 }

@@ -9,38 +9,45 @@ mod common;
 
 use bridgedyn::config::Integration;
 use bridgedyn::config::Scenario;
-use bridgedyn::crossing::{Crossing, Peak, RunOptions, RunResult};
+use bridgedyn::engine::setup;
 use bridgedyn::exit;
+use bridgedyn::summary::{Summary, summarise};
 use common::random::{Random, random_scenario, random_small_patch_scenario};
 
 /// The reference rerun: 4× finer steps than the run took (the crossing's
 /// 16-step minimum may have set a step below `solver.step`, so quartering
 /// the setting alone could rerun the same steps), or a 100× tighter tolerance.
-fn refined(integration: Integration, result: &RunResult) -> Integration {
-    match integration {
-        Integration::PaperFixed { step } => Integration::PaperFixed {
-            step: result.step_fraction.unwrap_or(step).min(step) / 4.0,
-        },
-        Integration::Adaptive { tolerance } => Integration::Adaptive {
+fn refined(integration: Integration, result: &Summary) -> Integration {
+    match (integration, result.step) {
+        (Integration::Adaptive { tolerance }, _) => Integration::Adaptive {
             tolerance: (tolerance / 100.0).max(1e-14),
         },
+        (_, Some(step)) => Integration::Fixed { step: step / 4.0 },
+        (_, None) => unreachable!("a fixed run reports its step"),
     }
 }
 
-/// Every reported peak of a run.
-fn peaks(result: &RunResult) -> Vec<Peak> {
-    let mut all = vec![result.force_max, result.force_min];
+/// Every reported peak of a run and its estimated error.
+fn peaks(result: &Summary) -> Vec<(f64, f64)> {
+    let f = &result.interaction_force;
+    let mut all = vec![(f.max, f.max_error), (f.min, f.min_error)];
     for p in &result.points {
         all.extend([
-            p.deflection_max,
-            p.deflection_min,
-            p.moment_max,
-            p.moment_min,
+            (p.deflection_max, p.deflection_max_error),
+            (p.deflection_min, p.deflection_min_error),
+            (p.moment_max, p.moment_max_error),
+            (p.moment_min, p.moment_min_error),
         ]);
-        all.extend(p.afd);
-        all.extend(p.afm);
+        all.extend(p.afd_max.zip(p.afd_max_error));
+        all.extend(p.afm_max.zip(p.afm_max_error));
     }
     all
+}
+
+/// The summary of `s`, or its error.
+fn run(s: &Scenario) -> Result<Summary, bridgedyn::Error> {
+    let crossing = setup::crossing(s)?;
+    Ok(summarise(&crossing, s, None)?.0)
 }
 
 /// How a sample of runs went: agreed with the rerun, refused on the
@@ -70,39 +77,31 @@ fn sample(seed: u64, default_cases: usize, generate: fn(&mut Random) -> Scenario
         .unwrap_or(default_cases);
     for case in 0..cases {
         let s = generate(&mut r);
-        let crossing = Crossing::new(&s).unwrap();
-        let vehicle = crossing.sprung_mass(s.load.vehicle.as_ref().unwrap(), s.load.g);
-        let options = RunOptions::of(&s, false);
-        let result = match crossing.run(&vehicle, &options) {
+        let result = match run(&s) {
             Ok(result) => result,
             Err(e) => {
                 assert_eq!(e.exit_code(), exit::NUMERICAL, "case {case}: {e}");
-                tally.unstable += 1;
+                match e {
+                    bridgedyn::Error::Inaccurate { .. } => tally.inaccurate += 1,
+                    _ => tally.unstable += 1,
+                }
                 continue;
             }
         };
-        if result
-            .check(s.solver.max_error, s.solver.integration)
-            .is_err()
-        {
-            tally.inaccurate += 1;
-            continue;
-        }
-        let finer = RunOptions {
-            integration: refined(s.solver.integration, &result),
-            ..options
-        };
-        let reference = crossing.run(&vehicle, &finer).unwrap();
+        let mut finer = s.clone();
+        finer.solver.integration = refined(s.solver.integration, &result);
+        finer.solver.max_error = 1.0;
+        let reference = run(&finer).unwrap();
         for (got, exact) in peaks(&result).iter().zip(peaks(&reference)) {
             // The rerun's own (far smaller) error counts too: at the noise
             // level of 1e-12 it can exceed the run's.
-            let difference = (got.value - exact.value).abs();
-            let allowed = got.error + exact.error;
+            let difference = (got.0 - exact.0).abs();
+            let allowed = got.1 + exact.1;
             assert!(
                 difference <= allowed,
                 "case {case}: {got:?} against {exact:?}: off by {difference:e}, estimates {:e} + {:e}\n{}",
-                got.error,
-                exact.error,
+                got.1,
+                exact.1,
                 s.resolved
             );
             if allowed > 0.0 {

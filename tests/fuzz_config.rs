@@ -4,7 +4,8 @@
 //! the totals are printed with `--nocapture`.
 
 use bridgedyn::config;
-use bridgedyn::crossing::{Crossing, RunOptions};
+use bridgedyn::engine::setup;
+use bridgedyn::summary::summarise;
 use proptest::prelude::*;
 
 const BASE: &str = "[bridge]\nspan = 20.0\nwidth = 10.0\ndx = 6.25e8\ndy = 6.25e6\nh = 2.5e7\nrho = 90.0\n\
@@ -90,26 +91,16 @@ fn numerical_edges_never_panic() {
                         }
                         let small = [sets, vec!["solver.n=3".to_string()]].concat();
                         let scenario = config::parse(BASE, "base.toml", &small).unwrap();
-                        match Crossing::new(&scenario).and_then(|c| {
-                            let vehicle = c.sprung_mass(
-                                scenario.load.vehicle.as_ref().unwrap(),
-                                scenario.load.g,
-                            );
-                            c.run(&vehicle, &RunOptions::of(&scenario, false))
-                        }) {
-                            Ok(result) => {
-                                assert!(result.force_max.value.is_finite());
-                                assert!(
-                                    result
-                                        .points
-                                        .iter()
-                                        .all(|p| p.afd.is_none_or(|a| a.value.is_finite())
-                                            && p.afm.is_none_or(|a| a.value.is_finite()))
-                                );
-                                assert!(
-                                    result.error_estimate.is_finite()
-                                        || result.check(1.0, scenario.solver.integration).is_err()
-                                );
+                        match setup::crossing(&scenario)
+                            .and_then(|c| summarise(&c, &scenario, None))
+                        {
+                            Ok((summary, _)) => {
+                                assert!(summary.interaction_force.max.is_finite());
+                                assert!(summary.points.iter().all(|p| {
+                                    p.afd_max.is_none_or(f64::is_finite)
+                                        && p.afm_max.is_none_or(f64::is_finite)
+                                }));
+                                assert!(summary.error_estimate <= summary.error_bound);
                                 crossings_ok += 1;
                             }
                             Err(_) => failed += 1,

@@ -8,7 +8,7 @@
 mod common;
 
 use bridgedyn::commands::run::compute;
-use bridgedyn::crossing::MAX_RUN_MEMORY;
+use bridgedyn::engine::crossing::MAX_RUN_MEMORY;
 use common::random::{Random, random_scenario};
 use serde_json::Value;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -116,16 +116,15 @@ fn batch(first: u64, count: u64) {
             s.error_estimate,
             s.error_bound
         );
-        for sample in &outcome.result.samples {
-            let values = [
-                sample.t,
-                sample.x,
-                sample.z,
-                sample.z_ddot,
-                sample.interaction_force,
-            ];
+        for sample in &outcome.samples {
+            let values = [sample.t, sample.x, sample.interaction_force];
+            let states = sample.dofs.iter().chain(&sample.dof_accelerations);
             assert!(
-                values.iter().chain(&sample.phi).all(|v| v.is_finite()),
+                values
+                    .iter()
+                    .chain(states)
+                    .chain(&sample.phi)
+                    .all(|v| v.is_finite()),
                 "case {case}"
             );
         }

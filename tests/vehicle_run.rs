@@ -8,10 +8,10 @@
 
 mod common;
 
-use bridgedyn::commands::run_vehicle::compute;
+use bridgedyn::Error;
 use bridgedyn::config::{self, Integration, Scenario};
-use bridgedyn::coupled::{Extreme, VehicleSummary};
-use bridgedyn::{Error, crossing};
+use bridgedyn::engine::setup;
+use bridgedyn::summary::{Summary, summarise};
 use common::json_doc;
 use common::random::Random;
 use std::path::Path;
@@ -23,18 +23,27 @@ fn load(preset: &str, overrides: &[String]) -> Scenario {
     config::load(Path::new(&path), overrides).unwrap()
 }
 
-fn summary(scenario: &Scenario) -> Result<VehicleSummary, Error> {
-    compute(scenario, scenario.vehicle.as_ref().unwrap())
+fn summary(scenario: &Scenario) -> Result<Summary, Error> {
+    let crossing = setup::crossing(scenario)?;
+    Ok(summarise(&crossing, scenario, None)?.0)
+}
+
+/// One extreme with where it is and its estimate.
+#[derive(Debug, Clone, Copy)]
+struct Extreme {
+    value: f64,
+    error: f64,
 }
 
 /// Every reported extreme with its estimate, in one list.
-fn extremes(s: &VehicleSummary) -> Vec<(String, Extreme)> {
+fn extremes(s: &Summary) -> Vec<(String, Extreme)> {
+    let at = |value, _x: f64, error| Extreme { value, error };
+    let f = &s.interaction_force;
     let mut all = vec![
-        ("force max".to_string(), s.interaction_force[0]),
-        ("force min".to_string(), s.interaction_force[1]),
+        ("force max".to_string(), at(f.max, f.x_at_max, f.max_error)),
+        ("force min".to_string(), at(f.min, f.x_at_min, f.min_error)),
     ];
     for (j, a) in s.axles.iter().enumerate() {
-        let at = |value, x, error| Extreme { value, x, error };
         all.push((
             format!("axle {j} max"),
             at(a.force_max, a.x_at_force_max, a.force_max_error),
@@ -45,13 +54,13 @@ fn extremes(s: &VehicleSummary) -> Vec<(String, Extreme)> {
         ));
     }
     for p in &s.points {
-        for (name, e) in [
-            ("W max", p.deflection_max),
-            ("W min", p.deflection_min),
-            ("M max", p.moment_max),
-            ("M min", p.moment_min),
+        for (name, value, error) in [
+            ("W max", p.deflection_max, p.deflection_max_error),
+            ("W min", p.deflection_min, p.deflection_min_error),
+            ("M max", p.moment_max, p.moment_max_error),
+            ("M min", p.moment_min, p.moment_min_error),
         ] {
-            all.push((format!("{name} at y/b = {}", p.y), e));
+            all.push((format!("{name} at y/b = {}", p.y), at(value, 0.0, error)));
         }
     }
     all
@@ -102,17 +111,15 @@ fn the_estimate_is_honest_against_a_quarter_step() {
                 inaccurate += 1;
                 continue;
             }
-            Err(Error::StepTooLong { .. }) => {
+            Err(Error::UnstableStep { .. }) => {
                 too_long += 1;
                 continue;
             }
             Err(e) => panic!("case {case} {preset} {overrides:?}: {e}"),
         };
         let mut finer = scenario.clone();
-        let Integration::PaperFixed { step } = scenario.solver.integration else {
-            unreachable!()
-        };
-        finer.solver.integration = Integration::PaperFixed { step: step / 4.0 };
+        let step = coarse.step.expect("a fixed step");
+        finer.solver.integration = Integration::Fixed { step: step / 4.0 };
         finer.solver.max_error = 1.0;
         let fine = summary(&finer).unwrap_or_else(|e| panic!("case {case} finer: {e}"));
         for ((name, c), (_, f)) in extremes(&coarse).iter().zip(extremes(&fine)) {
@@ -174,9 +181,9 @@ fn fixed_steps_and_the_adaptive_pairs_agree_within_their_estimates() {
             }
             Err(e) => panic!("case {case} {preset} {overrides:?} at {tolerance:e}: {e}"),
         };
-        *pairs.entry(run.integrator).or_insert(0) += 1;
+        *pairs.entry(run.integrator.clone()).or_insert(0) += 1;
         let mut fixed = adaptive.clone();
-        fixed.solver.integration = Integration::PaperFixed { step: 0.02 };
+        fixed.solver.integration = Integration::Fixed { step: 0.02 };
         fixed.solver.max_error = 1.0;
         let reference = summary(&fixed).unwrap_or_else(|e| panic!("case {case} fixed: {e}"));
         for ((name, a), (_, f)) in extremes(&run).iter().zip(extremes(&reference)) {
@@ -221,7 +228,7 @@ fn an_early_start_on_a_flat_approach_gives_the_papers_crossing() {
     assert!((number(&c["afd_max"]) - 1.10924).abs() <= number(&c["afd_max_error"]) + 5e-6);
     let (px, cx) = (
         number(&p["x_at_deflection_max"]),
-        number(&c["deflection_max"]["x"]),
+        number(&c["x_at_deflection_max"]),
     );
     assert!((px - cx).abs() < 1e-4, "{px} against {cx}");
 }
@@ -238,12 +245,7 @@ fn a_centred_vehicle_loads_both_edges_alike() {
         (left.deflection_max, right.deflection_max),
         (left.moment_max, right.moment_max),
     ] {
-        assert!(
-            (a.value - b.value).abs() <= 1e-9 * a.value.abs(),
-            "{} against {}",
-            a.value,
-            b.value
-        );
+        assert!((a - b).abs() <= 1e-9 * a.abs(), "{a} against {b}");
     }
 }
 
@@ -261,8 +263,7 @@ fn a_very_slow_crossing_is_static() {
             assert!((af - 1.0).abs() < 2e-3, "y/b = {}: AF {af}", p.y);
         }
     }
-    assert!((s.interaction_force[0].value - 1.0).abs() < 1e-3);
-    let _ = crossing::NEGLIGIBLE_STATIC;
+    assert!((s.interaction_force.max - 1.0).abs() < 1e-3);
 }
 
 /// A lone output point far from the vehicle's lane is judged against the
@@ -282,10 +283,10 @@ fn a_lone_far_point_has_no_amplification_factor() {
     };
     let (far, centre) = (wide("0.45"), wide("-0.45"));
     let (far, centre) = (&far.points[0], &centre.points[0]);
-    let ratio = far.static_deflection.value.abs() / centre.static_deflection.value.abs();
+    let ratio = far.static_deflection.abs() / centre.static_deflection.abs();
     assert!(ratio < 1e-3, "{ratio:e}");
     assert_eq!((far.afd_max, far.afm_max), (None, None));
-    assert!(far.deflection_max.value.is_finite() && far.deflection_max.value != 0.0);
+    assert!(far.deflection_max.is_finite() && far.deflection_max != 0.0);
     assert!(centre.afd_max.is_some());
 }
 
@@ -306,13 +307,13 @@ fn responses_converge_with_the_number_of_modes() {
         ];
         summary(&load("tractor-semitrailer", &overrides)).unwrap()
     };
-    let peaks = |s: &VehicleSummary| -> Vec<(String, f64)> {
+    let peaks = |s: &Summary| -> Vec<(String, f64)> {
         s.points
             .iter()
             .flat_map(|p| {
                 [
-                    (format!("W max at y/b = {}", p.y), p.deflection_max.value),
-                    (format!("M max at y/b = {}", p.y), p.moment_max.value),
+                    (format!("W max at y/b = {}", p.y), p.deflection_max),
+                    (format!("M max at y/b = {}", p.y), p.moment_max),
                 ]
             })
             .collect()

@@ -4,7 +4,6 @@
 
 use crate::Error;
 use crate::allowances::{Allowance, LEFT_OUT, allowances};
-use crate::bridge::ModalBasis;
 use crate::cli::AllowancesArgs;
 use crate::config;
 use serde::Serialize;
@@ -32,9 +31,8 @@ const NOTE: &str = "each allowance belongs to its code's own static load model (
 /// Runs `bridgedyn allowances`.
 pub fn run(args: &AllowancesArgs, out: &mut impl Write) -> Result<(), Error> {
     let scenario = config::load(&args.config.config, &args.config.overrides)?;
-    let basis = ModalBasis::build(&scenario)?;
     let span = scenario.plate.span();
-    let frequency = basis.fundamental / (2.0 * std::f64::consts::PI);
+    let frequency = crate::bridge::fundamental(&scenario)? / (2.0 * std::f64::consts::PI);
     let report = Report {
         span,
         first_flexural_frequency_hz: frequency,

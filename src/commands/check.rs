@@ -29,7 +29,6 @@ mod baseline;
 use crate::Error;
 use crate::cli::CheckArgs;
 use crate::config;
-use crate::crossing::{Crossing, RunOptions};
 use crate::output::Transaction;
 use crate::summary::Summary;
 pub use baseline::DEFAULT_TOLERANCE;
@@ -130,25 +129,10 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error> {
 }
 
 fn run_case(plan: &CasePlan, baseline: &Path) -> Result<Summary, Error> {
+    let _ = baseline;
     let scenario = config::load(&plan.config, &plan.overrides)?;
-    if let Some(config) = crate::sweep::multi_axle(&scenario) {
-        let summary = super::run_vehicle::compute(&scenario, config)?;
-        let (dx, span) = (scenario.plate.dx(), scenario.plate.span());
-        return Ok(summary.as_sweep_summary(dx, span));
-    }
-    let vehicle = scenario
-        .sprung_load()
-        .map_err(|e| baseline_error(baseline, format!("{}: {e}", plan.name)))?;
-    let crossing = Crossing::new(&scenario)?;
-    let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
-    let result = crossing.run(&sprung, &RunOptions::of(&scenario, false))?;
-    result.check(scenario.solver.max_error, scenario.solver.integration)?;
-    Ok(Summary::new(
-        &crossing,
-        &result,
-        &sprung,
-        scenario.solver.max_error,
-    ))
+    let crossing = crate::engine::setup::crossing(&scenario)?;
+    Ok(crate::summary::summarise(&crossing, &scenario, None)?.0)
 }
 
 /// Compares (and with `bless` rewrites) the expected values of one case,

@@ -7,7 +7,6 @@ pub mod modes;
 pub mod plot;
 pub mod road;
 pub mod run;
-pub mod run_vehicle;
 pub mod statics;
 pub mod stats;
 pub mod sweep;

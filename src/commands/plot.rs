@@ -259,8 +259,7 @@ fn stats_figure(text: &str, origin: &str, args: &PlotArgs, title: &str) -> Resul
     let allowances = match &args.bridge {
         Some(config) => {
             let scenario = crate::config::load(config, &[])?;
-            let basis = crate::bridge::ModalBasis::build(&scenario)?;
-            let f = basis.fundamental / (2.0 * std::f64::consts::PI);
+            let f = crate::bridge::fundamental(&scenario)? / (2.0 * std::f64::consts::PI);
             crate::allowances::allowances(scenario.plate.span(), f)
         }
         // AASHTO LRFD's do not depend on the bridge.

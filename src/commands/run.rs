@@ -1,53 +1,71 @@
-//! `bridgedyn run`: one crossing, to MCAP time histories and a JSON summary.
+//! `bridgedyn run`: one crossing, to MCAP time histories and a JSON summary
+//! or a table, for the paper's `[load]` and a `[vehicle]` alike.
 
 use crate::Error;
 use crate::cli::RunArgs;
-use crate::config::{self, Integration, Scenario, display_number};
-use crate::crossing::{Crossing, RunOptions, RunResult, SprungMass};
+use crate::config::{self, Scenario, display_number};
+use crate::engine::{Crossing, VehicleSample, setup};
 use crate::output::Transaction;
-use crate::output::mcap::{McapContext, summary_schema, write_mcap};
-use crate::summary::Summary;
+use crate::output::mcap::write_run;
+use crate::summary::{Summary, summarise};
 use std::collections::BTreeMap;
 use std::io::Write;
 
-/// One crossing: the model, its time histories and its peaks.
+/// One crossing: the model, its peaks and, when recorded, its time
+/// histories.
 pub struct RunOutcome {
-    /// The bridge and its modes.
+    /// The crossing as set up.
     pub crossing: Crossing,
-    /// The samples (when recorded) and the peaks.
-    pub result: RunResult,
     /// The peaks, as `--json` prints them.
     pub summary: Summary,
-    /// The vehicle in physical units.
-    pub vehicle: SprungMass,
+    /// The recorded samples of the reported run.
+    pub samples: Vec<VehicleSample>,
 }
 
 /// Runs the crossing of `scenario`, recording samples when `record` is set,
-/// and warns on stderr if the wheel would leave the deck.
+/// and prints its warnings on stderr.
 pub fn compute(scenario: &Scenario, record: bool) -> Result<RunOutcome, Error> {
-    let vehicle = scenario.sprung_load()?;
-    let crossing = Crossing::new(scenario)?;
-    let sprung = crossing.sprung_mass(&vehicle, scenario.load.g);
-    let result = crossing.run(&sprung, &RunOptions::of(scenario, record))?;
-    result.check(scenario.solver.max_error, scenario.solver.integration)?;
-    let summary = Summary::new(&crossing, &result, &sprung, scenario.solver.max_error);
-    for note in summary.null_amplifications(crossing.largest_statics) {
-        eprintln!("warning: {note}");
-    }
-    if let Some(x) = summary.x_at_contact_lost {
-        eprintln!(
-            "warning: the interaction force R becomes negative at x/a = {x:.4}: the wheel would \
-             leave the deck there, which the linear model ignores (contact_lost = true); to let \
-             it fly, give the load as a [vehicle] (as configs/verification/fig11-unilateral.toml) with \
-             solver.contact = \"unilateral\""
-        );
-    }
+    let crossing = setup::crossing(scenario)?;
+    let record = record.then_some(scenario.output.max_samples);
+    let (summary, samples) = summarise(&crossing, scenario, record)?;
+    warn(&summary);
     Ok(RunOutcome {
         crossing,
-        result,
         summary,
-        vehicle: sprung,
+        samples,
     })
+}
+
+/// The warnings a run prints on stderr: null factors, lost contact and a
+/// truncation beyond the bound.
+fn warn(summary: &Summary) {
+    for note in summary.null_amplifications() {
+        eprintln!("warning: {note}");
+    }
+    match (summary.x_at_contact_lost, summary.contact.as_str()) {
+        (Some(x), "linear") => eprintln!(
+            "warning: a wheel's contact force becomes negative with the front axle at x/a = \
+             {x:.4}: the wheel would leave the deck, which the linear contact model ignores \
+             (contact_lost = true); --set solver.contact=\"unilateral\" lets it fly"
+        ),
+        (Some(x), _) => eprintln!(
+            "note: {} flight(s) of a wheel off the ground, the first with the front axle at \
+             x/a = {x:.4} (each axle's flights are in the summary)",
+            summary.flights
+        ),
+        (None, _) => {}
+    }
+    if summary.truncation_estimate > summary.error_bound {
+        eprintln!(
+            "warning: the modes retained (solver.m = {:?}, solver.n = {}) truncate the peaks by \
+             up to {:.1e} of their scale (truncation_estimate), above solver.max_error = {}; \
+             give neither solver.m nor solver.n and the engine picks modes within the bound",
+            summary.harmonics,
+            summary.modes_per_harmonic,
+            summary.truncation_estimate,
+            display_number(summary.error_bound)
+        );
+    }
 }
 
 /// Writes the recorded samples of `outcome` as MCAP.
@@ -56,28 +74,21 @@ pub fn write_run_mcap<W: std::io::Write + std::io::Seek>(
     scenario: &Scenario,
     outcome: &RunOutcome,
 ) -> std::io::Result<()> {
-    let context = McapContext {
-        resolved_config: &scenario.resolved,
-        summary: &outcome.summary,
-        summary_schema: summary_schema(),
-        metadata: run_metadata(scenario, outcome),
-    };
-    write_mcap(w, &outcome.result, scenario.load.lane, &context)
+    write_run(
+        w,
+        &scenario.resolved,
+        &outcome.summary,
+        &outcome.samples,
+        metadata(scenario, outcome),
+    )
 }
 
 /// Runs `bridgedyn run`.
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
-    {
-        let scenario = config::load(&args.config.config, &args.config.overrides)?;
-        if let Some(vehicle) = crate::sweep::multi_axle(&scenario) {
-            return super::run_vehicle::run(args, &scenario, vehicle, out);
-        }
-    }
     let (outputs, mut mcap, mut summary_file) = open_outputs(args)?;
     let scenario = config::load(&args.config.config, &args.config.overrides)?;
     let outcome = compute(&scenario, args.output.is_some())?;
-    let summary = &outcome.summary;
-    let text = serde_json::to_string_pretty(summary).expect("summary serialises");
+    let text = serde_json::to_string_pretty(&outcome.summary).expect("the summary serialises");
     if let Some(file) = &mut mcap {
         file.write_with(|w| write_run_mcap(w, &scenario, &outcome))?;
     }
@@ -90,22 +101,16 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         source,
     };
     if args.json {
-        writeln!(out, "{text}").map_err(write_error)?;
+        writeln!(out, "{text}").map_err(write_error)
     } else {
-        write_report(
-            &scenario,
-            &args.config.config.display().to_string(),
-            summary,
-            out,
-        )
-        .map_err(write_error)?;
+        let origin = args.config.config.display().to_string();
+        write_table(&outcome, &origin, out).map_err(write_error)
     }
-    Ok(())
 }
 
 /// The outputs of `bridgedyn run`, checked and opened together: `-o`'s
 /// MCAP and `--summary`'s JSON, each when asked for.
-pub(super) fn open_outputs(
+fn open_outputs(
     args: &RunArgs,
 ) -> Result<
     (
@@ -129,32 +134,42 @@ pub(super) fn open_outputs(
     Ok((outputs, mcap, summary))
 }
 
-fn run_metadata(scenario: &Scenario, outcome: &RunOutcome) -> BTreeMap<String, String> {
-    let crossing = &outcome.crossing;
+fn metadata(scenario: &Scenario, outcome: &RunOutcome) -> BTreeMap<String, String> {
+    let s = &outcome.summary;
     let mut m = BTreeMap::new();
-    m.insert("model".into(), crossing.model_name().into());
-    m.insert("modes".into(), crossing.basis.terms.len().to_string());
-    m.insert(
-        "integrator".into(),
-        match scenario.solver.integration {
-            Integration::PaperFixed { step } => format!("RKN4, step {step} of the shortest period"),
-            Integration::Adaptive { tolerance } => format!("RKN6(4)6FM, tolerance {tolerance:e}"),
-        },
-    );
+    m.insert("model".into(), s.model.clone());
+    m.insert("modes".into(), s.modes.to_string());
+    m.insert("integrator".into(), integration(s));
     if let Some(title) = &scenario.title {
         m.insert("title".into(), title.clone());
     }
+    let vehicle = s.vehicle.preset.as_deref().unwrap_or("as given");
+    m.insert(
+        "vehicle".into(),
+        format!(
+            "{vehicle}: {} DOF ({}), weight {:e}",
+            s.vehicle.dofs.len(),
+            s.vehicle.dofs.join(", "),
+            s.vehicle.weight
+        ),
+    );
     m.insert("parameters".into(), parameters(scenario, outcome));
-    if let Some(x) = outcome.summary.x_at_contact_lost {
+    if let Some(x) = s.x_at_contact_lost {
         m.insert("contact_lost_at".into(), x.to_string());
     }
     m
 }
 
-/// The case in a line: the paper's parameters (derived for a physical
-/// vehicle), the lane and the model.
+/// The case in a line: the paper's parameters (derived for any vehicle
+/// from its first frequency and weight), the lane and the model.
 fn parameters(scenario: &Scenario, outcome: &RunOutcome) -> String {
-    let [alpha, delta1, delta2, delta3] = outcome.crossing.paper_parameters(&outcome.vehicle);
+    let crossing = &outcome.crossing;
+    let plate = &scenario.plate;
+    let rho_ab = plate.rho() * plate.span() * plate.width();
+    let [alpha, delta1, delta2, delta3] =
+        crossing
+            .vehicle
+            .paper_parameters(plate.span(), crossing.deck.fundamental, rho_ab);
     let number = |v: f64| display_number(significant(v));
     format!(
         "α {} · δ₁ {} · δ₂ {} · δ₃ {} · lane c/b {} · patch e/a {} · {}, {} modes",
@@ -162,8 +177,8 @@ fn parameters(scenario: &Scenario, outcome: &RunOutcome) -> String {
         number(delta1),
         number(delta2),
         number(delta3),
-        display_number(scenario.load.lane),
-        display_number(scenario.load.patch),
+        display_number(crossing.vehicle.lane),
+        display_number(crossing.vehicle.patch),
         outcome.summary.model,
         outcome.summary.modes
     )
@@ -174,35 +189,93 @@ fn significant(v: f64) -> f64 {
     format!("{v:.5e}").parse().unwrap_or(v)
 }
 
-fn write_report(
-    scenario: &Scenario,
-    origin: &str,
-    s: &Summary,
-    out: &mut impl Write,
-) -> std::io::Result<()> {
-    let title = scenario.title.as_deref().unwrap_or(origin);
-    writeln!(out, "# {title}")?;
+/// The integrator in words.
+fn integration(s: &Summary) -> String {
+    match (s.step, s.step_s, s.tolerance) {
+        (Some(step), Some(seconds), _) => format!(
+            "{} step {} of the shortest period ({seconds:.3e} s; {} steps, {} refinements, \
+             checked against {} at half the step)",
+            s.integrator,
+            display_number(significant(step)),
+            s.steps,
+            s.refinements,
+            s.companion_steps
+        ),
+        (_, _, tolerance) => format!(
+            "{} at tolerance {:e} ({} steps, checked against {} at a sixteenth of it)",
+            s.integrator,
+            tolerance.unwrap_or(f64::NAN),
+            s.steps,
+            s.companion_steps
+        ),
+    }
+}
+
+fn write_table(outcome: &RunOutcome, origin: &str, out: &mut impl Write) -> std::io::Result<()> {
+    let s = &outcome.summary;
+    writeln!(out, "# {}", s.title.as_deref().unwrap_or(origin))?;
+    let name = s.vehicle.preset.as_deref().unwrap_or("as given");
     writeln!(
         out,
-        "# {} model, {} modes, {} steps; lane c/b = {}, patch e/a = {}",
-        s.model, s.modes, s.steps, scenario.load.lane, scenario.load.patch
+        "# {} model, {} modes (m = {:?}, n = {}); vehicle {name}: {} DOF, weight {:.4e}",
+        s.model,
+        s.modes,
+        s.harmonics,
+        s.modes_per_harmonic,
+        s.vehicle.dofs.len(),
+        s.vehicle.weight,
     )?;
+    writeln!(out, "# {}", integration(s))?;
     writeln!(
         out,
-        "# estimated integration error {:.1e} (relative, largest over the peaks; solver.max_error = {})",
+        "# estimated integration error {:.1e}, modal truncation {:.1e} (relative to each \
+         peak's scale, largest over the peaks; solver.max_error = {})",
         s.error_estimate,
+        s.truncation_estimate,
         display_number(s.error_bound)
     )?;
+    writeln!(out, "# x: the front axle's position over the span")?;
     let f = &s.interaction_force;
     writeln!(
         out,
-        "interaction force R/(Mg): max {:.4} at x/a = {:.4}, min {:.4} at x/a = {:.4}",
+        "total contact force / weight: max {:.4} at x/a = {:.4}, min {:.4} at x/a = {:.4}",
         f.max, f.x_at_max, f.min, f.x_at_min
     )?;
     match s.x_at_contact_lost {
-        Some(x) => writeln!(out, "contact lost (R < 0) first at x/a = {x:.4}")?,
-        None => writeln!(out, "contact kept throughout (R > 0)")?,
+        Some(x) => writeln!(out, "contact lost (a force below 0) first at x/a = {x:.4}")?,
+        None => writeln!(out, "contact kept throughout (every force above 0)")?,
     }
+    write_axles(s, out)?;
+    write_factors(s, out)?;
+    let rows = s.points.iter().map(|p| {
+        let w = [p.deflection_min, p.deflection_max, p.static_deflection];
+        (p.y, w, [p.moment_min, p.moment_max, p.static_moment])
+    });
+    write_extremes(out, rows)?;
+    writeln!(
+        out,
+        "# W: deflection, Mx: moment per unit width, in the config's units; static: the \
+         quasi-static crossing's extreme"
+    )
+}
+
+fn write_axles(s: &Summary, out: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{:>5} {:>11} {:>14} {:>10} {:>8} {:>10} {:>8}",
+        "axle", "position", "static_load", "force_max", "x/a", "force_min", "x/a"
+    )?;
+    for (j, a) in s.axles.iter().enumerate() {
+        writeln!(
+            out,
+            "{j:>5} {:>11.3} {:>14.6e} {:>10.4} {:>8.4} {:>10.4} {:>8.4}",
+            a.position, a.static_load, a.force_max, a.x_at_force_max, a.force_min, a.x_at_force_min
+        )?;
+    }
+    Ok(())
+}
+
+fn write_factors(s: &Summary, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(
         out,
         "{:>7} {:>9} {:>8} {:>9} {:>8}",
@@ -223,15 +296,6 @@ fn write_report(
             cell(p.x_at_afm_max, 8)
         )?;
     }
-    let rows = s.points.iter().map(|p| {
-        let values = [p.deflection_min, p.deflection_max, p.static_deflection];
-        (p.y, values, [p.moment_min, p.moment_max, p.static_moment])
-    });
-    write_extremes(out, rows)?;
-    writeln!(
-        out,
-        "# W: deflection, Mx: moment per unit width, in the config's units; static: the extreme under the weight Mg"
-    )?;
     Ok(())
 }
 

@@ -152,7 +152,7 @@ impl Tally {
                  CSV): its point's static extreme is negligible beside the largest, below {:e} \
                  of it; its dynamic extremes are given",
                 self.null_amplifications,
-                crate::crossing::NEGLIGIBLE_STATIC
+                crate::engine::NEGLIGIBLE_STATIC
             );
         }
     }

@@ -157,6 +157,11 @@ pub struct SolverConfig {
     pub harmonics: Vec<u32>,
     /// `n`: modes per harmonic, by frequency (default 5).
     pub modes_per_harmonic: u32,
+    /// Whether `m` or `n` was given: the user chose the modes, and a
+    /// truncation estimate above `max_error` is only warned of. Otherwise
+    /// the engine grows the set from the defaults until the truncation
+    /// estimate is within `max_error / 2`.
+    pub modes_given: bool,
     /// `series_tolerance`: target of the static influence series, relative
     /// to each influence line's scale (default `1e-10`).
     pub series_tolerance: f64,
@@ -216,14 +221,6 @@ pub enum Vehicle {
         speed: f64,
         initial_displacement: f64,
     },
-    /// A `[vehicle]` that is the paper's sprung mass, given physically but
-    /// at `vehicle.speed_parameter` α (its speed follows from the bridge's
-    /// fundamental period).
-    PhysicalAtSpeedParameter {
-        mass: f64,
-        stiffness: f64,
-        speed_parameter: f64,
-    },
 }
 
 /// Which bridge theory `bridge.model` selects.
@@ -280,10 +277,14 @@ impl BridgeDamping {
 /// The time integration of `[solver]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integration {
-    /// The paper's scheme: fixed RKN4 steps of `step` times the shortest
-    /// retained period (`solver.step`, default 0.1).
-    PaperFixed { step: f64 },
-    /// The adaptive RKN6(4) pair at `solver.tolerance`.
+    /// Neither `solver.step` nor `solver.tolerance` given: fixed RKN4 steps
+    /// the engine chooses, from [`DEFAULT_STEP`] of the shortest period,
+    /// halved until every estimate is within `solver.max_error`.
+    Auto,
+    /// `solver.step`: fixed RKN4 steps of `step` times the shortest period,
+    /// as given.
+    Fixed { step: f64 },
+    /// `solver.tolerance`: the adaptive pair at that tolerance.
     Adaptive { tolerance: f64 },
 }
 
@@ -305,7 +306,8 @@ pub const DEFAULT_PATCH: f64 = 0.025;
 pub const DEFAULT_POINTS: [f64; 3] = [-0.45, 0.0, 0.45];
 /// The default `solver.series_tolerance`.
 pub const DEFAULT_SERIES_TOLERANCE: f64 = 1e-10;
-/// The default `solver.step`: the paper's tenth of the shortest period.
+/// The first step the engine tries when neither `solver.step` nor
+/// `solver.tolerance` is given: the paper's tenth of the shortest period.
 pub const DEFAULT_STEP: f64 = 0.1;
 /// The default `solver.max_error`.
 pub const DEFAULT_MAX_ERROR: f64 = 1e-3;
@@ -354,30 +356,10 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The paper's sprung load that `run`, `sweep` and `check` integrate:
-    /// `[load]`'s, or a `[vehicle]` that is one spring and mass.
-    pub fn sprung_load(&self) -> Result<Vehicle, ConfigError> {
-        if self.damping.ratio > 0.0 {
-            return Err(out_of_range(
-                "bridge.damping",
-                display_number(self.damping.ratio),
-                "the paper's crossing ([load]) has an undamped bridge: give the vehicle as a \
-                 [vehicle] (for the paper's sprung mass, one body on one axle with no unsprung \
-                 mass) to cross a damped bridge, or give 0",
-            ));
-        }
-        if let Some(vehicle) = self.load.vehicle {
-            return Ok(vehicle);
-        }
-        Err(match &self.vehicle {
-            Some(config) => vehicle::not_yet_runnable(config),
-            None => ConfigError::Missing {
-                key: "load",
-                meaning: "the config has no vehicle: give [load] speed_parameter, \
-                          frequency_ratio and mass_ratio (and initial_oscillation), or mass, \
-                          stiffness and speed (and initial_displacement); or a [vehicle]",
-            },
-        })
+    /// Whether the crossing's vehicle is the paper's `[load]` (a moving
+    /// sprung mass or constant force), not a `[vehicle]`.
+    pub fn is_paper_load(&self) -> bool {
+        self.vehicle.is_none()
     }
 }
 
@@ -596,42 +578,12 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     let (load, vehicle) = match raw.vehicle {
         Some(section) => {
             let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
-            let mut load = vehicle::as_paper_load(&config);
-            if damping.ratio > 0.0
-                || road.as_ref().is_some_and(RoadConfig::is_rough)
-                || solver.contact == Contact::Unilateral
-            {
-                // The paper's crossing is undamped, smooth and linear: the
-                // multi-axle one runs it.
-                load.vehicle = None;
-            }
-            (load, Some(config))
+            (vehicle::as_load(&config), Some(config))
         }
-        None => {
-            if solver.contact == Contact::Unilateral {
-                return Err(out_of_range(
-                    "solver.contact",
-                    "\"unilateral\"",
-                    "the paper's crossing ([load]) keeps the wheel on the deck: give the \
-                     vehicle as a [vehicle] (for the paper's sprung mass, one body of mass M \
-                     on one axle with suspension_stiffness k and no unsprung mass, as \
-                     configs/verification/fig11-unilateral.toml) to let it leave the deck",
-                ));
-            }
-            if road.as_ref().is_some_and(RoadConfig::is_rough) {
-                return Err(out_of_range(
-                    "road",
-                    "(set)",
-                    "the paper's crossing ([load]) runs on a smooth deck: give the vehicle \
-                     as a [vehicle] (for the paper's sprung mass, one body on one axle with \
-                     no unsprung mass) to cross a rough road",
-                ));
-            }
-            (
-                load::validate_load(raw.load.unwrap_or_default(), &plate)?,
-                None,
-            )
-        }
+        None => (
+            load::validate_load(raw.load.unwrap_or_default(), &plate)?,
+            None,
+        ),
     };
     Ok(Scenario {
         title: raw.title,

@@ -2,13 +2,13 @@
 //! integrator and the largest error a run may report.
 
 use super::{
-    ConfigError, Contact, DEFAULT_MAX_ERROR, DEFAULT_SERIES_TOLERANCE, DEFAULT_STEP, Integration,
-    MAX_HARMONIC, MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number,
-    out_of_range,
+    ConfigError, Contact, DEFAULT_MAX_ERROR, DEFAULT_SERIES_TOLERANCE, Integration, MAX_HARMONIC,
+    MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number, out_of_range,
 };
 
 /// `[solver]`, every key range-checked.
 pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigError> {
+    let modes_given = solver.m.is_some() || solver.n.is_some();
     let listed = match solver.m {
         None => vec![1],
         Some(OneOrMany::One(m)) => vec![m],
@@ -74,8 +74,8 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
             }
             Integration::Adaptive { tolerance }
         }
-        (step, None) => {
-            let step = step.unwrap_or(DEFAULT_STEP);
+        (None, None) => Integration::Auto,
+        (Some(step), None) => {
             if !(step.is_finite() && step > 0.0 && step <= 1.0) {
                 return Err(out_of_range(
                     "solver.step",
@@ -83,7 +83,7 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
                     "must be a fraction of the shortest retained period in (0, 1]",
                 ));
             }
-            Integration::PaperFixed { step }
+            Integration::Fixed { step }
         }
     };
     let max_error = solver.max_error.unwrap_or(DEFAULT_MAX_ERROR);
@@ -110,6 +110,7 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
         contact,
         harmonics,
         modes_per_harmonic: n as u32,
+        modes_given,
         series_tolerance,
         integration,
         max_error,

@@ -8,8 +8,7 @@
 //! or by index (`--set vehicle.axle.1.track=1.8`), override them key by key.
 
 use super::{
-    ConfigError, DEFAULT_PATCH, LoadConfig, MAX_SPEED_PARAMETER, Vehicle, display_number,
-    out_of_range,
+    ConfigError, DEFAULT_PATCH, LoadConfig, MAX_SPEED_PARAMETER, display_number, out_of_range,
 };
 use plate_modes::Plate;
 use serde::Deserialize;
@@ -344,67 +343,14 @@ pub(super) fn on_the_deck(
     Ok(config)
 }
 
-/// `[load]` for a `[vehicle]` that is the paper's sprung mass: one body on
-/// one axle with one wheel, no unsprung mass and no damping, starting at
-/// the bridge. Any other vehicle leaves the load without one.
-pub(super) fn as_paper_load(config: &VehicleConfig) -> LoadConfig {
-    let sprung = paper_sprung_mass(config).and_then(|(mass, stiffness)| {
-        Some(match config.speed? {
-            VehicleSpeed::Physical(speed) => Vehicle::Physical {
-                mass,
-                stiffness,
-                speed,
-                initial_displacement: 0.0,
-            },
-            VehicleSpeed::Parameter(speed_parameter) => Vehicle::PhysicalAtSpeedParameter {
-                mass,
-                stiffness,
-                speed_parameter,
-            },
-        })
-    });
+/// The lane and patch of a `[vehicle]` as `[load]`'s, for the commands
+/// that read the load's lane (statics, the surface); no paper vehicle.
+pub(super) fn as_load(config: &VehicleConfig) -> LoadConfig {
     LoadConfig {
         lane: config.lane,
         patch: config.patch,
-        vehicle: sprung,
+        vehicle: None,
         g: config.g,
-    }
-}
-
-/// `(mass, stiffness)` when the vehicle is one spring and mass.
-fn paper_sprung_mass(config: &VehicleConfig) -> Option<(f64, f64)> {
-    let d = &config.description;
-    match (d.bodies.as_slice(), d.axles.as_slice()) {
-        ([body], [axle])
-            if axle.track == 0.0
-                && axle.unsprung_mass == 0.0
-                && axle.suspension_damping == 0.0
-                && config.start == 0.0 =>
-        {
-            Some((body.mass, axle.suspension_stiffness))
-        }
-        _ => None,
-    }
-}
-
-/// Why the paper's crossing cannot integrate this `[vehicle]` (the
-/// multi-axle crossing runs it instead).
-pub(super) fn not_yet_runnable(config: &VehicleConfig) -> ConfigError {
-    let reason = if config.speed.is_none() {
-        "it has no speed: give vehicle.speed (m/s) or vehicle.speed_parameter".to_string()
-    } else {
-        "the paper's crossing integrates one spring and mass (one body on one axle with \
-         one wheel, no unsprung mass, no damping, vehicle.start = 0)"
-            .to_string()
-    };
-    ConfigError::OutOfRange {
-        key: "vehicle".into(),
-        value: config
-            .preset
-            .clone()
-            .map(|p| format!("{p:?}"))
-            .unwrap_or_else(|| "(as given)".into()),
-        expected: reason,
     }
 }
 

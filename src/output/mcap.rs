@@ -11,8 +11,7 @@
 //! with no clock or host in any record, so identical input gives identical
 //! bytes.
 
-use crate::crossing::RunResult;
-use crate::response::record::Sample;
+use crate::engine::VehicleSample;
 use crate::summary::Summary;
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -205,100 +204,29 @@ fn summary_point_schema() -> Value {
     object(None, properties)
 }
 
-/// The schema of a run's summary, as `--summary` writes it.
+/// The schema of a run's summary, as `--summary` writes it
+/// ([`crate::summary::Summary`]).
 pub fn summary_schema() -> Value {
     let force = object(
         None,
         vec![
-            ("max", number("largest R/(Mg)")),
-            ("min", number("smallest R/(Mg)")),
-            ("x_at_max", number("load position of max")),
-            ("x_at_min", number("load position of min")),
+            (
+                "max",
+                number("largest total contact force over the weight, R/(Mg)"),
+            ),
+            ("min", number("smallest")),
+            (
+                "x_at_max",
+                number("the front axle's position / span at max"),
+            ),
+            ("x_at_min", number("at min")),
             ("max_error", number("estimated error of max")),
             ("min_error", number("estimated error of min")),
         ],
     );
+    let count = |what: &str| json!({"type": "integer", "minimum": 0, "description": what});
     object(
         Some("bridgedyn.Summary"),
-        vec![
-            ("interaction_force", force),
-            (
-                "points",
-                array(summary_point_schema(), "one entry per output point"),
-            ),
-            (
-                "contact_lost",
-                json!({"type": "boolean", "description": "R < 0 somewhere"}),
-            ),
-            (
-                "x_at_contact_lost",
-                nullable("first load position with R < 0"),
-            ),
-            (
-                "flights",
-                json!({"type": "integer", "minimum": 0, "description": "times a wheel left the ground"}),
-            ),
-            (
-                "error_estimate",
-                number("largest relative error estimate of any peak"),
-            ),
-            ("error_bound", number("solver.max_error")),
-            (
-                "model",
-                json!({"type": "string", "enum": ["plate", "beam"]}),
-            ),
-            ("modes", json!({"type": "integer", "minimum": 1})),
-            ("steps", json!({"type": "integer", "minimum": 1})),
-            ("axles", array(axle_schema(), "each axle, front first")),
-            ("vehicle", summary_vehicle_schema()),
-        ],
-    )
-}
-
-/// The schema of a multi-axle crossing's summary, as `--summary` writes it
-/// ([`crate::coupled::VehicleSummary`]).
-pub fn vehicle_summary_schema() -> Value {
-    let extreme = |what: &str| {
-        object(
-            None,
-            vec![
-                ("value", number(what)),
-                ("x", number("the front axle's position / span there")),
-                ("error", number("its estimated error")),
-            ],
-        )
-    };
-    let mut point = vec![("y", number("y/b"))];
-    for (key, meaning) in [
-        (
-            "afd_max",
-            "largest AFD; null where the static extreme is negligible",
-        ),
-        ("afm_max", "largest AFM; null likewise"),
-        ("afd_max_error", "estimated error of afd_max"),
-        ("afm_max_error", "estimated error of afm_max"),
-    ] {
-        point.push((key, nullable(meaning)));
-    }
-    for (key, meaning) in [
-        ("deflection_max", "largest dynamic deflection"),
-        ("deflection_min", "smallest dynamic deflection"),
-        ("moment_max", "largest dynamic moment"),
-        ("moment_min", "smallest dynamic moment"),
-        (
-            "static_deflection",
-            "the quasi-static crossing's signed extreme deflection",
-        ),
-        (
-            "static_moment",
-            "the quasi-static crossing's signed extreme moment",
-        ),
-    ] {
-        point.push((key, extreme(meaning)));
-    }
-    let count = json!({"type": "integer", "minimum": 0});
-    object(
-        Some("bridgedyn.VehicleSummary"),
         vec![
             (
                 "title",
@@ -310,32 +238,54 @@ pub fn vehicle_summary_schema() -> Value {
             ),
             ("modes", json!({"type": "integer", "minimum": 1})),
             (
+                "harmonics",
+                array(
+                    json!({"type": "integer", "minimum": 1}),
+                    "the retained harmonics m",
+                ),
+            ),
+            (
+                "modes_per_harmonic",
+                count("the most modes retained of one harmonic"),
+            ),
+            (
                 "integrator",
                 json!({"type": "string", "description": "RKN4 at a fixed step, or the adaptive pair"}),
             ),
             (
                 "step",
-                nullable("the fixed step, s; null for the adaptive pair"),
+                nullable("the fixed step over the shortest period; null for the adaptive pair"),
+            ),
+            (
+                "step_s",
+                nullable("the fixed step in the config's time unit"),
             ),
             (
                 "tolerance",
                 nullable("solver.tolerance of the adaptive pair; null at a fixed step"),
             ),
+            ("refinements", count("times the engine halved the step")),
+            ("steps", count("accepted steps of the run")),
+            ("companion_steps", count("accepted steps of its companion")),
             (
-                "steps",
-                json!({"type": "array", "items": count, "minItems": 2, "maxItems": 2,
-                       "description": "accepted steps of the run and of its companion"}),
+                "error_estimate",
+                number("largest estimated integration error of any peak over its scale"),
             ),
-            ("vehicle", summary_vehicle_schema()),
+            ("error_bound", number("solver.max_error")),
             (
-                "interaction_force",
-                json!({"type": "array", "items": extreme("the total contact force over the weight"),
-                       "minItems": 2, "maxItems": 2, "description": "[largest, smallest]"}),
+                "truncation_estimate",
+                number("largest estimated change of any peak over its scale with more modes"),
             ),
-            ("axles", array(axle_schema(), "each axle, front first")),
+            ("interaction_force", force),
             (
                 "points",
-                array(object(None, point), "one entry per output point"),
+                array(summary_point_schema(), "one entry per output point"),
+            ),
+            ("axles", array(axle_schema(), "each axle, front first")),
+            ("vehicle", summary_vehicle_schema()),
+            (
+                "contact",
+                json!({"type": "string", "enum": ["linear", "unilateral"], "description": "solver.contact"}),
             ),
             (
                 "contact_lost",
@@ -345,19 +295,7 @@ pub fn vehicle_summary_schema() -> Value {
                 "x_at_contact_lost",
                 nullable("the front axle's position / span where first"),
             ),
-            (
-                "contact",
-                json!({"type": "string", "enum": ["linear", "unilateral"], "description": "solver.contact"}),
-            ),
-            (
-                "flights",
-                json!({"type": "integer", "minimum": 0, "description": "times a wheel left the ground"}),
-            ),
-            (
-                "error_estimate",
-                number("largest relative error estimate of any peak"),
-            ),
-            ("error_bound", number("solver.max_error")),
+            ("flights", count("times a wheel left the ground")),
         ],
     )
 }
@@ -564,21 +502,6 @@ fn channel<W: Write + Seek>(
         .map_err(io)
 }
 
-/// Writes the samples of the paper's crossing `result`, its load on the
-/// lane `y/b = lane`, as MCAP to `w`.
-pub fn write_mcap<W: Write + Seek>(
-    w: W,
-    result: &RunResult,
-    lane: f64,
-    context: &McapContext<'_, Summary>,
-) -> std::io::Result<()> {
-    let frames = result
-        .samples
-        .iter()
-        .map(|sample| paper_frame(sample, lane, context.summary));
-    write_frames(w, frames, context)
-}
-
 /// Writes `frames`, in time order, then the summary, as MCAP to `w`.
 pub fn write_frames<W: Write + Seek, S: Serialize>(
     w: W,
@@ -642,54 +565,6 @@ fn nanoseconds(t: f64) -> u64 {
 
 fn json_bytes(value: &impl Serialize) -> Vec<u8> {
     serde_json::to_vec(value).expect("messages serialise")
-}
-
-/// The paper's one wheel: on the lane, at the load's position, carrying
-/// `R = (R/(Mg)) M g`.
-fn paper_frame(s: &Sample, lane: f64, summary: &Summary) -> Frame {
-    let vehicle = VehicleMessage {
-        t: s.t,
-        x: s.x,
-        z: s.z,
-        z_ddot: s.z_ddot,
-        interaction_force: s.interaction_force,
-        wheels: vec![WheelMessage {
-            axle: 0,
-            x: s.x,
-            y: lane,
-            force: s.interaction_force * summary.vehicle.weight,
-            in_contact: true,
-            gap: 0.0,
-        }],
-        dofs: vec![s.z],
-    };
-    Frame {
-        vehicle,
-        midspan: midspan_message(s, summary),
-        phi: s.phi.clone(),
-    }
-}
-
-fn midspan_message(s: &Sample, summary: &Summary) -> MidspanMessage {
-    MidspanMessage {
-        t: s.t,
-        x: s.x,
-        points: s
-            .points
-            .iter()
-            .zip(&summary.points)
-            .map(|(p, statics)| PointMessage {
-                y: statics.y,
-                afd: p.afd,
-                afm: p.afm,
-                deflection: p.deflection,
-                moment: p.moment,
-                deflection_modal: p.deflection_modal,
-                static_deflection: statics.static_deflection,
-                static_moment: statics.static_moment,
-            })
-            .collect(),
-    }
 }
 
 /// The schema of `/spectrum` for a study over `keys`: the grid object holds
@@ -797,5 +672,77 @@ fn grid_value(text: &str) -> Value {
     match parsed.ok().and_then(|mut t| t.remove("v")) {
         Some(value) => serde_json::to_value(value).unwrap_or_else(|_| json!(text)),
         None => json!(text),
+    }
+}
+
+/// Writes a run's recorded `samples` and its `summary` as MCAP to `w`, with
+/// the resolved config and `metadata`.
+pub fn write_run<W: Write + Seek>(
+    w: W,
+    resolved_config: &str,
+    summary: &Summary,
+    samples: &[VehicleSample],
+    metadata: BTreeMap<String, String>,
+) -> std::io::Result<()> {
+    let frames = samples.iter().map(|s| frame(s, summary));
+    let context = McapContext {
+        resolved_config,
+        summary,
+        summary_schema: summary_schema(),
+        metadata,
+    };
+    write_frames(w, frames, &context)
+}
+
+/// One sample's messages.
+fn frame(s: &VehicleSample, summary: &Summary) -> Frame {
+    let wheels = s
+        .wheels
+        .iter()
+        .map(|w| WheelMessage {
+            axle: w.axle,
+            x: w.x,
+            y: w.y,
+            force: w.force,
+            in_contact: w.in_contact,
+            gap: w.gap,
+        })
+        .collect();
+    let vehicle = VehicleMessage {
+        t: s.t,
+        x: s.x,
+        z: s.dofs.first().copied().unwrap_or(0.0),
+        z_ddot: s.dof_accelerations.first().copied().unwrap_or(0.0),
+        interaction_force: s.interaction_force,
+        wheels,
+        dofs: s.dofs.clone(),
+    };
+    let factor = |value: f64, reference: Option<f64>| reference.map(|_| value);
+    let points = s
+        .points
+        .iter()
+        .zip(&summary.points)
+        .map(|(p, point)| {
+            let (sd, sm) = (point.static_deflection, point.static_moment);
+            PointMessage {
+                y: point.y,
+                afd: factor(p.deflection / sd, point.afd_max),
+                afm: factor(p.moment / sm, point.afm_max),
+                deflection: p.deflection,
+                moment: p.moment,
+                deflection_modal: p.deflection_modal,
+                static_deflection: sd,
+                static_moment: sm,
+            }
+        })
+        .collect();
+    Frame {
+        vehicle,
+        midspan: MidspanMessage {
+            t: s.t,
+            x: s.x,
+            points,
+        },
+        phi: s.phi.clone(),
     }
 }

@@ -1,11 +1,39 @@
-//! Time histories of a multi-axle crossing, for the MCAP: the state and the
-//! responses at step ends, thinned evenly in time to at most
-//! `output.max_samples` ([`crate::response::record::Thinning`]), so that the
-//! memory held does not grow with the step count. The peaks of the summary
-//! are refined between these samples, so no sample exceeds them.
+//! Time histories of a crossing, for the MCAP: the state and the responses
+//! at step ends, thinned evenly in time to at most `output.max_samples`
+//! ([`Thinning`]), so that the memory held does not grow with the step
+//! count. The peaks of the summary are refined between these samples, so
+//! no sample exceeds them.
 
-use super::run::VehicleCrossing;
-use crate::response::record::Thinning;
+use super::crossing::Crossing;
+
+/// Thins instants evenly in time: an instant is kept when it is the first
+/// to enter a new cell of the grid `t_end / max_samples`, so a run of fewer
+/// steps keeps them all, and the memory held never exceeds the cap.
+#[derive(Debug, Clone)]
+pub struct Thinning {
+    cell: f64,
+    last_cell: f64,
+}
+
+impl Thinning {
+    /// At most `max_samples` cells over `[0, t_end]`.
+    pub fn new(t_end: f64, max_samples: usize) -> Self {
+        Self {
+            cell: t_end / max_samples as f64,
+            last_cell: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Whether `t` opens a new cell; if so, it is taken.
+    pub fn admits(&mut self, t: f64) -> bool {
+        let cell = (t / self.cell).floor();
+        if cell > self.last_cell {
+            self.last_cell = cell;
+            return true;
+        }
+        false
+    }
+}
 
 /// One wheel at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,7 +126,7 @@ impl VehicleRecorder {
 
     /// Records `now` if it opens a new cell of time, and is not within a
     /// nanosecond of the last sample (MCAP log times increase strictly).
-    pub(super) fn offer(&mut self, crossing: &VehicleCrossing, now: &Instant<'_>) {
+    pub(super) fn offer(&mut self, crossing: &Crossing, now: &Instant<'_>) {
         let nanosecond = |t: f64| (t * 1e9).round();
         if let Some(last) = self.samples.last()
             && nanosecond(last.t) >= nanosecond(now.t)
@@ -116,7 +144,7 @@ impl VehicleRecorder {
     }
 }
 
-fn sample(crossing: &VehicleCrossing, now: &Instant<'_>) -> VehicleSample {
+fn sample(crossing: &Crossing, now: &Instant<'_>) -> VehicleSample {
     let system = &crossing.system;
     let n = system.modes();
     let layout = crossing.layout();

@@ -5,9 +5,9 @@
 //! located and handed back to the integration as a restart.
 
 use super::contact::{Contacts, LOCATION, Restart, locate};
+use super::crossing::Crossing;
 use super::peaks::Maxima;
 use super::record::{Instant, VehicleRecorder};
-use super::run::VehicleCrossing;
 use super::{CrossingObserver, Span};
 use rkn::{DampedSecondOrderSystem, Flow, Observer, Step};
 
@@ -53,7 +53,7 @@ struct Kind {
 }
 
 impl Sampler {
-    pub fn new(crossing: &VehicleCrossing, spacing: f64) -> Self {
+    pub fn new(crossing: &Crossing, spacing: f64) -> Self {
         let system = &crossing.system;
         let n = system.dimension();
         let wheels = system.wheels.len();
@@ -85,7 +85,7 @@ impl Sampler {
     /// it, if any (then [`Self::restart`] holds it).
     fn observe_step(
         &mut self,
-        crossing: &VehicleCrossing,
+        crossing: &Crossing,
         step: &Step<'_>,
         marks: &Marks,
         maxima: &mut Maxima,
@@ -155,7 +155,7 @@ impl Sampler {
 
     /// The state, accelerations and applied contact forces at `t` of
     /// `step`, into the scratch.
-    fn state_at(&mut self, crossing: &VehicleCrossing, step: &Step<'_>, on: &[bool], t: f64) {
+    fn state_at(&mut self, crossing: &Crossing, step: &Step<'_>, on: &[bool], t: f64) {
         let system = &crossing.system;
         let wheels = &Span {
             on,
@@ -179,7 +179,7 @@ impl Sampler {
     #[allow(clippy::too_many_arguments)]
     fn sample(
         &mut self,
-        crossing: &VehicleCrossing,
+        crossing: &Crossing,
         step: &Step<'_>,
         on: &[bool],
         t: f64,
@@ -205,7 +205,7 @@ impl Sampler {
     /// flying wheels, and when the linear force is first lost.
     fn find_switch(
         &mut self,
-        crossing: &VehicleCrossing,
+        crossing: &Crossing,
         step: &Step<'_>,
         on: &[bool],
         (lo, hi): (f64, f64),
@@ -254,7 +254,7 @@ impl Sampler {
     /// the step's dense output; `lo` if it is already below zero there.
     fn locate_switch(
         &self,
-        crossing: &VehicleCrossing,
+        crossing: &Crossing,
         step: &Step<'_>,
         span: &Span<'_>,
         w: usize,
@@ -275,13 +275,7 @@ impl Sampler {
 
     /// Wheel `w` switches at `t`, with the scratch's state there: the
     /// integration restarts from it.
-    fn switch_at(
-        &mut self,
-        crossing: &VehicleCrossing,
-        span_mid: (&[bool], f64),
-        w: usize,
-        t: f64,
-    ) {
+    fn switch_at(&mut self, crossing: &Crossing, span_mid: (&[bool], f64), w: usize, t: f64) {
         let system = &crossing.system;
         let span = Span {
             on: span_mid.0,
@@ -302,7 +296,7 @@ impl Sampler {
 
     /// Offers the instant `t` just computed to the recorder, if any: the
     /// step's end, its start if nothing is recorded yet, or a switch.
-    fn record(&mut self, crossing: &VehicleCrossing, step: &Step<'_>, t: f64) {
+    fn record(&mut self, crossing: &Crossing, step: &Step<'_>, t: f64) {
         let Some(recorder) = &mut self.recorder else {
             return;
         };
@@ -325,7 +319,7 @@ impl Sampler {
 
 /// A [`Sampler`] over one pass, as the integration's observer.
 pub(super) struct StepSampler<'a> {
-    pub crossing: &'a VehicleCrossing,
+    pub crossing: &'a Crossing,
     pub sampler: &'a mut Sampler,
     pub marks: &'a Marks,
     pub maxima: &'a mut Maxima,

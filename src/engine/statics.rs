@@ -1,5 +1,6 @@
 //! The quasi-static crossing of a vehicle: its static wheel loads moved
-//! along their lanes, for the amplification factors' references,
+//! along their lanes, for the responses' static part and the amplification
+//! factors' references,
 //!
 //! $$ S(X) = \frac{a^2}{D_x} \sum_{w:\, 0 < X - d_w < a} F_{w,\text{static}}\,
 //!           δ_{D}^{(c_w)}\Big(\frac{X - d_w}{a}\Big) $$
@@ -7,19 +8,19 @@
 //! at each output point (and `Σ F δ_M` for the moment), over every front-axle
 //! position `X` with a wheel on the deck. Each lane's lines are the point's
 //! influence lines of eqs. (11)-(12) for a patch on that lane
-//! ([`crate::bridge::static_lines`]).
+//! ([`crate::bridge::static_lines`]). For one wheel the extreme is the
+//! line's own, found where the lines are built; for several it is searched.
 
-use crate::Error;
-use crate::bridge::{PointStaticLines, static_lines};
-use crate::config::Scenario;
+use crate::bridge::PointStaticLines;
 
-/// The static lines of every output point for each distinct wheel lane.
-#[derive(Debug, Clone)]
-pub struct LaneStatics {
+/// The static lines of every output point on each lane, and which lane
+/// each wheel runs on.
+#[derive(Debug, Clone, Copy)]
+pub struct WheelLines<'a> {
     /// `[lane][point]`.
-    pub lines: Vec<Vec<PointStaticLines>>,
+    pub lines: &'a [Vec<PointStaticLines>],
     /// The lane of each wheel, as an index of `lines`.
-    pub lane_of_wheel: Vec<usize>,
+    pub lane_of_wheel: &'a [usize],
 }
 
 /// A signed extreme of the quasi-static crossing and a bound on its error.
@@ -33,35 +34,10 @@ pub struct StaticExtreme {
     pub error: f64,
 }
 
-impl LaneStatics {
-    /// The lines for `lanes` (`c/b` of each wheel) with `patch` (`e/a`).
-    pub fn new(scenario: &Scenario, lanes: &[f64], patch: f64) -> Result<Self, Error> {
-        let mut distinct: Vec<f64> = Vec::new();
-        let lane_of_wheel = lanes
-            .iter()
-            .map(|&lane| match distinct.iter().position(|&d| d == lane) {
-                Some(i) => i,
-                None => {
-                    distinct.push(lane);
-                    distinct.len() - 1
-                }
-            })
-            .collect();
-        let lines = distinct
-            .iter()
-            .map(|&lane| {
-                let mut on_lane = scenario.clone();
-                on_lane.load.lane = lane;
-                on_lane.load.patch = patch;
-                static_lines(&on_lane)
-            })
-            .collect::<Result<_, _>>()?;
-        Ok(Self {
-            lines,
-            lane_of_wheel,
-        })
-    }
+/// Front-axle positions sampled for a several-wheel static extreme.
+const STATIC_SAMPLES: usize = 4000;
 
+impl WheelLines<'_> {
     /// `(Σ F δ_D, Σ F δ_M)` at `point` with the wheels at `positions` (over
     /// `a`; those off the deck carry nothing) carrying `forces`.
     pub fn response(&self, point: usize, positions: &[f64], forces: &[f64]) -> (f64, f64) {
@@ -78,11 +54,7 @@ impl LaneStatics {
         forces: &[f64],
     ) -> (f64, f64) {
         let (mut d, mut m) = (0.0, 0.0);
-        for (((&x, &f), &lane), &on) in positions
-            .iter()
-            .zip(forces)
-            .zip(&self.lane_of_wheel)
-            .zip(on)
+        for (((&x, &f), &lane), &on) in positions.iter().zip(forces).zip(self.lane_of_wheel).zip(on)
         {
             if on {
                 let x = x.clamp(0.0, 1.0);
@@ -97,7 +69,7 @@ impl LaneStatics {
     /// `Σ |F| × (the lines' error bounds)` at `point`.
     pub fn response_error(&self, point: usize, forces: &[f64]) -> (f64, f64) {
         let (mut d, mut m) = (0.0, 0.0);
-        for (&f, &lane) in forces.iter().zip(&self.lane_of_wheel) {
+        for (&f, &lane) in forces.iter().zip(self.lane_of_wheel) {
             let lines = &self.lines[lane][point];
             d += f.abs() * lines.deflection_error;
             m += f.abs() * lines.moment_error;
@@ -106,21 +78,33 @@ impl LaneStatics {
     }
 
     /// The signed extremes `(S_D, S_M)` at `point` of the static loads
-    /// `forces` at `behind` (over `a`) moved with the front axle: sampled
-    /// at `samples` positions and at every wheel's breakpoints, then refined
-    /// by golden-section search either side of the best sample.
+    /// `forces` at `behind` (over `a`) moved with the front axle. One wheel
+    /// takes its line's extreme; several are sampled at [`STATIC_SAMPLES`]
+    /// positions and at every wheel's breakpoints, then refined by
+    /// golden-section search either side of the best sample.
     pub fn extremes(
         &self,
         point: usize,
         behind: &[f64],
         forces: &[f64],
-        samples: usize,
     ) -> (StaticExtreme, StaticExtreme) {
+        if let ([d], [f]) = (behind, forces) {
+            let lines = &self.lines[self.lane_of_wheel[0]][point];
+            let scaled = |e: &quasistatic::Extreme, error: f64| StaticExtreme {
+                value: f * e.value,
+                x: e.x0 + d,
+                error: f.abs() * error,
+            };
+            return (
+                scaled(&lines.deflection_extreme, lines.deflection_error),
+                scaled(&lines.moment_extreme, lines.moment_error),
+            );
+        }
         let last = behind.iter().copied().fold(0.0, f64::max);
-        let mut positions: Vec<f64> = (0..=samples)
-            .map(|k| (1.0 + last) * k as f64 / samples as f64)
+        let mut positions: Vec<f64> = (0..=STATIC_SAMPLES)
+            .map(|k| (1.0 + last) * k as f64 / STATIC_SAMPLES as f64)
             .collect();
-        for (&d, &lane) in behind.iter().zip(&self.lane_of_wheel) {
+        for (&d, &lane) in behind.iter().zip(self.lane_of_wheel) {
             for b in self.lines[lane][point].lines.breakpoints() {
                 positions.push(b + d);
             }

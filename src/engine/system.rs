@@ -1,9 +1,9 @@
 //! [`MultiAxleSystem`]: the equations of [`super`] as `q'' = f(t, q, q')`
 //! over the state `[Φ_1 .. Φ_N, q_1 .. q_n]`, bridge modes first.
 
+use super::deck::Deck;
+use super::vehicle::CrossingVehicle;
 use crate::Error;
-use crate::bridge::LaneModes;
-use crate::config::{ConfigError, Scenario, VehicleConfig};
 use rkn::DampedSecondOrderSystem;
 use vehicle::Vehicle;
 
@@ -71,45 +71,47 @@ pub struct MultiAxleSystem {
     /// The road under the wheels (`[road]`, level without one).
     pub surface: road::Surface,
     /// The vehicle's coordinates at `t = 0`: its static equilibrium on the
-    /// road under its wheels, `K q₀ = −Σ_w e_w k_w h_w` (zero on a level road).
+    /// road under its wheels, `K q₀ = −Σ_w e_w k_w h_w` (zero on a level
+    /// road), plus [`Self::initial_offset`].
     pub initial: Vec<f64>,
+    /// The vehicle's start away from that equilibrium (the paper's `z₀`).
+    pub initial_offset: Vec<f64>,
+    /// Whether the road is level everywhere.
+    flat: bool,
+    /// The vehicle's `K` on a rigid road, for its equilibrium on a road.
+    assembled_stiffness: nalgebra::DMatrix<f64>,
 }
 
 impl MultiAxleSystem {
-    /// The system of `config`'s vehicle at `speed` on `scenario`'s bridge,
-    /// with damping ratio `zeta[j]` for each retained mode (by frequency).
+    /// The system of `vehicle` on `deck`, with damping ratio `zeta[j]` for
+    /// each retained mode (by frequency), on the road `surface`.
     pub fn new(
-        scenario: &Scenario,
-        config: &VehicleConfig,
-        speed: f64,
-        zeta: &dyn Fn(&[f64]) -> Vec<f64>,
+        deck: &Deck,
+        vehicle: &CrossingVehicle,
+        zeta: &[f64],
+        surface: road::Surface,
+        (span, width): (f64, f64),
     ) -> Result<Self, Error> {
-        let assembled = Vehicle::new(&config.description, config.g)
-            .map_err(|e| Error::Config(ConfigError::Vehicle(e)))?;
-        let width = scenario.plate.width();
-        let lanes: Vec<f64> = assembled
-            .wheels
-            .iter()
-            .map(|w| config.lane + w.offset / width)
-            .collect();
-        let modes = LaneModes::build(scenario, &lanes, config.patch)?;
+        let assembled = &vehicle.model;
         let n = assembled.dofs.len();
         if n > MAX_VEHICLE_DOFS {
             return Err(Error::Usage(format!(
                 "the vehicle has {n} degrees of freedom; at most {MAX_VEHICLE_DOFS} are supported"
             )));
         }
+        let modes = &deck.modes;
+        let lane_index = deck.lane_of_wheels(&vehicle.wheel_lanes(width));
         let mut harmonics: Vec<f64> = modes.wavenumber.clone();
         harmonics.sort_by(f64::total_cmp);
         harmonics.dedup();
         let wheels = assembled
             .wheels
             .iter()
-            .zip(lanes.iter().enumerate())
-            .map(|(wheel, (l, &lane))| WheelCoupling {
+            .zip(&lane_index)
+            .map(|(wheel, &l)| WheelCoupling {
                 axle: wheel.axle,
                 behind: wheel.position,
-                lane,
+                lane: deck.lanes[l],
                 shape: modes.shape[l].clone(),
                 load: modes.load[l]
                     .iter()
@@ -134,29 +136,32 @@ impl MultiAxleSystem {
                 },
             })
             .collect::<Vec<WheelCoupling>>();
-        let surface = crate::surface::build(scenario)?;
-        let initial = initial_state(&assembled, &wheels, &surface, config.start);
-        let mass_inverse = assembled
-            .mass
-            .clone()
-            .try_inverse()
-            .expect("a vehicle's mass matrix is positive definite");
+        let mut initial = initial_state(assembled, &wheels, &surface, vehicle.start);
+        for (q, offset) in initial.iter_mut().zip(&vehicle.initial_offset) {
+            *q += offset;
+        }
+        let mass_inverse = match n {
+            0 => nalgebra::DMatrix::zeros(0, 0),
+            _ => assembled
+                .mass
+                .clone()
+                .try_inverse()
+                .expect("a vehicle's mass matrix is positive definite"),
+        };
         let row_major = |m: &nalgebra::DMatrix<f64>| m.transpose().iter().copied().collect();
-        let p2: Vec<f64> = modes.omega.iter().map(|p| p * p).collect();
-        let two_zeta_p = zeta(&modes.omega)
-            .iter()
-            .zip(&modes.omega)
-            .map(|(z, p)| 2.0 * z * p)
-            .collect();
         let harmonic_of_mode = modes
             .wavenumber
             .iter()
             .map(|k| harmonics.iter().position(|h| h == k).expect("listed"))
             .collect();
         Ok(Self {
-            p2,
-            two_zeta_p,
-            wavenumber: modes.wavenumber,
+            p2: modes.omega.iter().map(|p| p * p).collect(),
+            two_zeta_p: zeta
+                .iter()
+                .zip(&modes.omega)
+                .map(|(z, p)| 2.0 * z * p)
+                .collect(),
+            wavenumber: modes.wavenumber.clone(),
             harmonic_of_mode,
             harmonics,
             wheels,
@@ -164,23 +169,41 @@ impl MultiAxleSystem {
             damping: row_major(&assembled.damping),
             stiffness: row_major(&assembled.stiffness),
             vehicle_dofs: n,
-            speed,
-            start: config.start,
-            span: scenario.plate.span(),
+            speed: vehicle.speed,
+            start: vehicle.start,
+            span,
             weight: assembled.weight,
+            flat: surface.is_flat(),
             surface,
             initial,
+            initial_offset: vehicle.initial_offset.clone(),
+            assembled_stiffness: assembled.stiffness.clone(),
         })
     }
 
-    /// Puts the vehicle on `scenario`'s road: its surface, and the static
-    /// equilibrium on it that the crossing starts from.
-    pub fn set_road(&mut self, scenario: &Scenario, config: &VehicleConfig) -> Result<(), Error> {
-        let assembled = Vehicle::new(&config.description, config.g)
-            .map_err(|e| Error::Config(ConfigError::Vehicle(e)))?;
-        self.surface = crate::surface::build(scenario)?;
-        self.initial = initial_state(&assembled, &self.wheels, &self.surface, config.start);
-        Ok(())
+    /// Puts the vehicle on the road `surface`: the static equilibrium on it
+    /// that the crossing starts from (plus the vehicle's initial offset).
+    pub fn set_road(&mut self, surface: road::Surface) {
+        self.flat = surface.is_flat();
+        self.surface = surface;
+        self.initial = initial_state_of(
+            &self.assembled_stiffness,
+            &self.wheels,
+            &self.surface,
+            self.start,
+        );
+        for (q, offset) in self.initial.iter_mut().zip(&self.initial_offset) {
+            *q += offset;
+        }
+    }
+
+    /// The vehicle's `M⁻¹` and rigid-road `K`.
+    pub fn vehicle_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
+        let n = self.vehicle_dofs;
+        (
+            nalgebra::DMatrix::from_row_slice(n, n, &self.mass_inverse),
+            nalgebra::DMatrix::from_row_slice(n, n, &self.stiffness),
+        )
     }
 
     /// Whether any damper acts: the bridge's, a suspension's or a tyre's.
@@ -234,12 +257,13 @@ impl MultiAxleSystem {
     }
 
     fn deck_with(&self, wheel: &WheelCoupling, trig: &Trig, q: &[f64], v: &[f64]) -> (f64, f64) {
+        let n = self.modes();
         let (mut r, mut rate) = (0.0, 0.0);
-        for j in 0..self.modes() {
-            let (s, c) = trig.get(self.harmonic_of_mode[j], self.wavenumber[j]);
-            let y = wheel.shape[j];
-            r += y * s * q[j];
-            rate += y * (s * v[j] + self.speed * self.wavenumber[j] * c * q[j]);
+        let modes = self.harmonic_of_mode.iter().zip(&self.wavenumber);
+        for (((&h, &k), &y), (&q, &v)) in modes.zip(&wheel.shape).zip(q[..n].iter().zip(&v[..n])) {
+            let (s, c) = trig.get(h, k);
+            r += y * s * q;
+            rate += y * (s * v + self.speed * k * c * q);
         }
         (r, rate)
     }
@@ -314,7 +338,7 @@ impl MultiAxleSystem {
         (x, x_mid): (f64, f64),
         (r, rate): (f64, f64),
     ) -> (f64, f64) {
-        if self.surface.is_flat() {
+        if self.flat {
             return (r, rate);
         }
         let (h, slope) = self.surface.at_within(wheel.side, x, x_mid);
@@ -432,16 +456,22 @@ impl MultiAxleSystem {
         let n = self.modes();
         let nv = self.vehicle_dofs;
         let (qv, vv) = (&q[n..], &v[n..]);
-        for j in 0..n {
-            out[j] = -self.p2[j] * q[j] - self.two_zeta_p[j] * v[j];
+        let free = out[..n].iter_mut().zip(&self.p2).zip(&self.two_zeta_p);
+        for (((o, p2), c), (q, v)) in free.zip(q.iter().zip(v)) {
+            *o = -p2 * q - c * v;
         }
-        let mut force = [0.0; MAX_VEHICLE_DOFS];
-        let force = &mut force[..nv];
+        let (mut small, mut large) = ([0.0; 16], Vec::new());
+        let force: &mut [f64] = if nv <= small.len() {
+            &mut small[..nv]
+        } else {
+            large.resize(nv, 0.0);
+            &mut large
+        };
         Self::subtract_product(&self.damping, vv, force);
         Self::subtract_product(&self.stiffness, qv, force);
         let front = self.front_trig(t);
         let mut trig = Trig::empty();
-        let flat = self.surface.is_flat();
+        let flat = self.flat;
         for (w, wheel) in self.wheels.iter().enumerate() {
             let on = span.on[w];
             if span.flies(w) {
@@ -493,14 +523,14 @@ impl MultiAxleSystem {
 
 /// `(sin k x, cos k x)` of each distinct harmonic at one wheel, cached for
 /// the first [`Trig::CACHED`] harmonics (the rest are evaluated on demand).
-/// Filled in place, so that an evaluation copies no tables.
+/// Small, so that making one per evaluation costs next to nothing.
 struct Trig {
     x: f64,
     values: [(f64, f64); Trig::CACHED],
 }
 
 impl Trig {
-    const CACHED: usize = 32;
+    const CACHED: usize = 8;
 
     fn empty() -> Self {
         Self {
@@ -547,8 +577,17 @@ fn initial_state(
     surface: &road::Surface,
     start: f64,
 ) -> Vec<f64> {
-    let n = assembled.dofs.len();
-    if surface.is_flat() {
+    initial_state_of(&assembled.stiffness, wheels, surface, start)
+}
+
+fn initial_state_of(
+    stiffness: &nalgebra::DMatrix<f64>,
+    wheels: &[WheelCoupling],
+    surface: &road::Surface,
+    start: f64,
+) -> Vec<f64> {
+    let n = stiffness.nrows();
+    if surface.is_flat() || n == 0 {
         return vec![0.0; n];
     }
     let mut load = nalgebra::DVector::zeros(n);
@@ -558,8 +597,7 @@ fn initial_state(
             *l -= e * wheel.stiffness * h;
         }
     }
-    let solved = assembled
-        .stiffness
+    let solved = stiffness
         .clone()
         .lu()
         .solve(&load)
@@ -640,87 +678,4 @@ impl DampedSecondOrderSystem for Segment<'_> {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::config;
-    use crate::crossing::Crossing;
-    use rkn::SecondOrderSystem;
-
-    /// Fig. 11's bridge and load; the sprung mass as a `[vehicle]`.
-    fn fig11_both_ways() -> (Scenario, Scenario) {
-        let text = std::fs::read_to_string("configs/paper/fig11.toml").unwrap();
-        let paper = config::parse(&text, "fig11.toml", &[]).unwrap();
-        let bridge = &text[text.find("[bridge]").unwrap()..text.find("[load]").unwrap()];
-        let vehicle = format!(
-            "{bridge}\n[vehicle]\nspeed = 1.0\nlane = 0.45\npatch = 0.025\n\
-             [[vehicle.body]]\nmass = 18000.0\ncentre = 0.0\n\
-             [[vehicle.axle]]\nposition = 0.0\nsuspension_stiffness = 2.5e7\n\
-             [solver]\nm = [1, 2]\nn = 5\n"
-        );
-        let mut paper = paper;
-        paper.solver.harmonics = vec![1, 2];
-        (paper, config::parse(&vehicle, "vehicle.toml", &[]).unwrap())
-    }
-
-    /// The same accelerations as eqs. (7)-(8) in `crossing::CoupledSystem`,
-    /// for states drawn at random, on and off the deck.
-    #[test]
-    fn one_spring_and_mass_gives_the_papers_equations() {
-        let (paper, as_vehicle) = fig11_both_ways();
-        let crossing = Crossing::new(&paper).unwrap();
-        let sprung = crate::crossing::SprungMass {
-            mass: 18000.0,
-            omega2: 2.5e7 / 18000.0,
-            speed: 7.0,
-            initial_displacement: 0.0,
-            g: 9.81,
-        };
-        let reference = crossing.system(&sprung);
-        let config = as_vehicle.vehicle.as_ref().unwrap();
-        let system =
-            MultiAxleSystem::new(&as_vehicle, config, 7.0, &|p| vec![0.0; p.len()]).unwrap();
-        let n = system.modes();
-        assert_eq!(n, reference.modes());
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for trial in 0..50 {
-            let t = 20.0 / 7.0 * (trial as f64 + 0.5) / 50.0;
-            let q: Vec<f64> = (0..=n).map(|_| 1e-3 * uniform()).collect();
-            let v: Vec<f64> = (0..=n).map(|_| uniform()).collect();
-            let mut ours = vec![0.0; n + 1];
-            system.accel(t, &q, &v, &mut ours);
-            // The reference keeps its modes grouped by harmonic.
-            let mut slotted = vec![0.0; n + 1];
-            for (slot, &term) in reference.order.iter().enumerate() {
-                slotted[slot] = q[term];
-            }
-            slotted[n] = q[n];
-            let mut theirs = vec![0.0; n + 1];
-            reference.accel(t, &slotted, &mut theirs);
-            let scale = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for (slot, &term) in reference.order.iter().enumerate() {
-                let d = (ours[term] - theirs[slot]).abs();
-                assert!(
-                    d <= 1e-13 * scale,
-                    "t {t}: mode {term}: {} against {}",
-                    ours[term],
-                    theirs[slot]
-                );
-            }
-            assert!(
-                (ours[n] - theirs[n]).abs() <= 1e-13 * scale,
-                "t {t}: z'' {} against {}",
-                ours[n],
-                theirs[n]
-            );
-        }
-    }
 }

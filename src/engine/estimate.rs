@@ -1,0 +1,216 @@
+//! The error estimate of a run's peaks, from a companion more accurate than
+//! it, and the scale each error is judged on.
+//!
+//! **The estimate.** The run at the step `h` and its companion at `h/2`
+//! (or, for the adaptive pair, at a sixteenth of the tolerance and half the
+//! step cap) each follow every quantity's extremes on their own samples.
+//! Each peak's estimate is `S |P_h − P_{h/2}|`, `S` = [`SAFETY`]: the
+//! difference is the run's error less the companion's, and the companion's
+//! is a sixteenth of the run's in RKN4's asymptotic range and still smaller
+//! outside it, so the multiple covers the run's error while the companion's
+//! is well below it. The companion samples twice as densely, so the
+//! difference also measures the sampling: each pass refines a smooth
+//! maximum by the parabola through its best sample and the two either side,
+//! within `O(Δt³)`, so the run's sampling error is about eight times the
+//! companion's. To it are added the static lines' error bounds; an
+//! estimate is never below [`RESOLUTION`] of its scale.
+//!
+//! **The scale.** A force (the total over the weight, an axle's over its
+//! static load) is judged against `max(|value|, 1)`: the static load. A
+//! point's deflection or moment, and the amplification factor made from it,
+//! against `max(|value|, |S_i|, 0.1 max_k |S_k|)`, with `S_i` that point's
+//! static extreme of its kind and the largest over the points beside it, so
+//! that a free-vibration extreme at an unloaded edge, tiny beside the
+//! bridge's response, is not held to a precision no amplification factor
+//! needs (`docs/model.md` §8). The run's `error_estimate` is the largest
+//! estimate over its scale.
+
+use super::contact::{Flight, compare};
+use super::crossing::{Crossing, PassPeaks, SCALE_SHARE};
+use super::side_name;
+
+/// The finest relative error the step-halving comparison claims: where the
+/// run and its companion agree closer than this, their errors need not
+/// shrink in step with `h⁴` (two rival peaks, errors of both signs), so a
+/// smaller difference is not evidence of a smaller error.
+pub const RESOLUTION: f64 = 1e-5;
+/// The estimate's multiple of the difference between the run and its
+/// companion: 2 covers the run's error while the companion's is below half
+/// of it; 3 leaves room for the companion's sampling and rival peaks (1000
+/// random crossings at 2 fell short of the run's own error by up to 1.49).
+pub const SAFETY: f64 = 3.0;
+
+/// The run's errors, judged.
+#[derive(Debug, Clone)]
+pub struct Estimate {
+    /// Each quantity's estimated error, in its own units.
+    pub errors: Vec<f64>,
+    /// Each quantity's scale ([module docs](self)).
+    pub scales: Vec<f64>,
+    /// The run's flights, each with the estimated error of its times, s.
+    pub flights: Vec<(Flight, f64)>,
+    /// A wheel whose flights differ in number between the run and its
+    /// companion: the wheel, and both counts.
+    pub flights_differ: Option<(usize, usize, usize)>,
+    /// The largest estimate over its scale (flights' positions included,
+    /// over the span).
+    pub relative: f64,
+    /// Which peak has it.
+    pub worst: String,
+}
+
+impl Estimate {
+    /// The estimate of `run` against its `companion`.
+    pub fn new(crossing: &Crossing, run: &PassPeaks, companion: &PassPeaks) -> Self {
+        let scales = scales(crossing, &run.maxima);
+        let statics = statics_errors(crossing, &run.maxima);
+        let errors: Vec<f64> = (0..scales.len())
+            .map(|k| {
+                let (c, f) = (&run.maxima[k], &companion.maxima[k]);
+                let difference = (c.value - f.value).abs();
+                if !difference.is_finite() && c.value == f.value {
+                    // Never sampled in either (an axle that never reaches the deck).
+                    return 0.0;
+                }
+                if difference.is_finite() {
+                    (SAFETY * difference).max(RESOLUTION * scales[k]) + statics[k]
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        let wheels = crossing.system.wheels.len();
+        let (flights, flights_differ) = match compare(&run.flights, &companion.flights, wheels) {
+            Ok(errors) => (
+                run.flights
+                    .iter()
+                    .copied()
+                    .zip(errors.into_iter().map(|e| SAFETY * e))
+                    .collect(),
+                None,
+            ),
+            Err(differ) => (
+                run.flights.iter().map(|&f| (f, 0.0)).collect(),
+                Some(differ),
+            ),
+        };
+        let mut estimate = Self {
+            errors,
+            scales,
+            flights,
+            flights_differ,
+            relative: 0.0,
+            worst: String::new(),
+        };
+        estimate.judge(crossing, &run.maxima);
+        estimate
+    }
+
+    /// The largest relative estimate and its peak.
+    fn judge(&mut self, crossing: &Crossing, maxima: &[super::peaks::Maximum]) {
+        let layout = crossing.layout();
+        let (mut worst, mut largest) = (0, 0.0);
+        for (k, ((e, m), s)) in self.errors.iter().zip(maxima).zip(&self.scales).enumerate() {
+            let relative = e / s;
+            // A peak or estimate that is not a finite number has no finite
+            // relative estimate: the run is refined or exits 3.
+            let sampled = m.value.is_finite() || *e == 0.0;
+            let relative = if sampled && relative.is_finite() {
+                relative
+            } else {
+                f64::INFINITY
+            };
+            if relative > largest {
+                (worst, largest) = (k, relative);
+            }
+        }
+        self.worst = layout.describe(worst, &crossing.deck.points);
+        let per_span = crossing.system.speed / crossing.system.span;
+        for (i, (flight, error)) in self.flights.iter().enumerate() {
+            let x_error = error * per_span;
+            if x_error > largest || x_error.is_nan() {
+                largest = x_error;
+                let wheel = &crossing.system.wheels[flight.wheel];
+                self.worst = format!(
+                    "where flight {i} (the {} wheel of axle {}) starts or ends (x/a)",
+                    side_name(wheel.side),
+                    wheel.axle
+                );
+            }
+        }
+        self.relative = if largest.is_nan() {
+            f64::INFINITY
+        } else {
+            largest
+        };
+    }
+
+    /// Whether the run is within `max_error`, its flights resolved.
+    pub fn holds(&self, max_error: f64) -> bool {
+        self.relative <= max_error && self.flights_differ.is_none()
+    }
+}
+
+/// Each quantity's scale ([module docs](self)).
+pub fn scales(crossing: &Crossing, maxima: &[super::peaks::Maximum]) -> Vec<f64> {
+    let layout = crossing.layout();
+    let mut scales: Vec<f64> = maxima
+        .iter()
+        .map(|m| {
+            if m.value.is_finite() {
+                m.value.abs().max(1.0)
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let largest =
+        |pick: fn(&(super::statics::StaticExtreme, super::statics::StaticExtreme)) -> f64| {
+            crossing
+                .references
+                .iter()
+                .map(|r| pick(r).abs())
+                .fold(0.0, f64::max)
+        };
+    let (largest_d, largest_m) = (largest(|r| r.0.value), largest(|r| r.1.value));
+    for (i, (d, m)) in crossing.references.iter().enumerate() {
+        let k = layout.point(i);
+        let floor = |value: f64, largest: f64| {
+            value
+                .abs()
+                .max(SCALE_SHARE * largest)
+                .max(f64::MIN_POSITIVE)
+        };
+        for (offset, base) in [
+            (0, floor(d.value, largest_d)),
+            (1, floor(d.value, largest_d)),
+            (2, floor(m.value, largest_m)),
+            (3, floor(m.value, largest_m)),
+        ] {
+            let value = maxima[k + offset].value;
+            let value = if value.is_finite() { value.abs() } else { 0.0 };
+            scales[k + offset] = base.max(value);
+        }
+    }
+    scales
+}
+
+/// The static lines' error bound under the largest total force seen.
+fn statics_errors(crossing: &Crossing, maxima: &[super::peaks::Maximum]) -> Vec<f64> {
+    let layout = crossing.layout();
+    let mut errors = vec![0.0; layout.count()];
+    let peak_ratio = maxima[0].value.abs().max(maxima[1].value.abs()).max(1.0);
+    let forces: Vec<f64> = crossing
+        .system
+        .wheels
+        .iter()
+        .map(|w| peak_ratio * w.static_load)
+        .collect();
+    let unit = crossing.deck.deflection_unit;
+    for i in 0..layout.points {
+        let (d, m) = crossing.lines().response_error(i, &forces);
+        let k = layout.point(i);
+        errors[k..k + 4].copy_from_slice(&[unit * d, unit * d, m, m]);
+    }
+    errors
+}

@@ -1,0 +1,329 @@
+//! How a crossing is integrated: the unit of the step, its stability, the
+//! passes that run and estimate it, their cost, and how a default run
+//! refines.
+//!
+//! **The step unit.** `solver.step` is a fraction of the shortest period in
+//! the coupled system, `T_min = 2π / max(p_N, ω_v, k_M v)`: of the retained
+//! bridge modes, the vehicle's own highest frequency on a rigid road, and
+//! the load's passage over the highest retained harmonic. That is the
+//! paper's "tenth of the fifth mode's period" whenever the vehicle and the
+//! passage are the slower.
+//!
+//! **Stability.** A fixed RKN4 step is kept where `h ω̂ <= 1`, well inside
+//! its stability interval `h ω <= 2.5865` (`rkn::stability`), with `ω̂` the
+//! highest frequency of the coupled system frozen with every wheel on the
+//! deck and every `sin k_j x` at 1 ([`coupled_frequency`]): a heavy vehicle
+//! on a stiff spring raises it well above `p_N` (Fig. 11's bridge with
+//! `δ1 = 4`: 1089 rad/s against `p_5` = 362 rad/s). For one wheel it is the
+//! largest root of the secular equation of a rank-one update (Golub, "Some
+//! modified matrix eigenvalue problems", *SIAM Review* 15, 1973), which
+//! grows with every `sin² k_j x`, so it bounds the frozen frequency at all
+//! times.
+//!
+//! **Passes.** A run is a pass at the step `h` and a companion at `h/2`
+//! (for the adaptive pair: a sixteenth of the tolerance and half the step
+//! cap); each samples its steps at their ends ([`super::sampler`]), so the
+//! companion samples twice as densely as the run. When neither `solver.step` nor `solver.tolerance`
+//! is given, the first pass is at [`DEFAULT_STEP`] of `T_min` (less where
+//! stability or [`MIN_STEPS`] need), and a run whose estimate exceeds
+//! `solver.max_error` is refined by halving: its companion becomes the run
+//! and a new companion at half its step joins, so each refinement costs one
+//! pass. Refinement stops at the cost limits, [`MAX_STEPS`] steps or
+//! [`MAX_WORK`] step-coordinates for a pass and its companion.
+
+use super::system::MultiAxleSystem;
+use crate::Error;
+use crate::config::{DEFAULT_STEP, Integration, display_number};
+use rkn::StepControl;
+use std::f64::consts::PI;
+
+/// The most steps one pass and its companion may take together.
+pub const MAX_STEPS: usize = 10_000_000;
+/// The most `steps × coordinates` one pass and its companion may cost
+/// together (about a minute).
+pub const MAX_WORK: f64 = 2e9;
+/// The fewest steps a crossing takes, so that its peaks are bracketed.
+pub const MIN_STEPS: f64 = 16.0;
+/// The largest `h ω̂` a fixed step may have.
+pub const STEP_LIMIT: f64 = 1.0;
+/// The adaptive pair's largest step, in shortest periods.
+const ADAPTIVE_MAX_STEP: f64 = 0.5;
+/// The adaptive companion's tolerance, this many times tighter than the
+/// run's: the pairs' errors follow their tolerance, so the companion's is
+/// about a sixteenth of the run's, as RKN4's at half the step.
+pub const COMPANION_TIGHTER: f64 = 16.0;
+/// The adaptive pair's sample spacing, in shortest periods.
+const ADAPTIVE_SPACING: f64 = 0.05;
+
+/// The integrator of one pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// The classical fourth-order RKN at a fixed step.
+    Rkn4,
+    /// RKN6(4)6FM of Dormand, El-Mikkawy and Prince under error control
+    /// (nothing damped: the accelerations do not read the velocities).
+    Rkn64,
+    /// Dormand-Prince 5(4) in Nyström form under error control (damped).
+    Dopri54,
+}
+
+impl Scheme {
+    /// Its name, for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rkn4 => rkn::tableau::RKN4.name,
+            Self::Rkn64 => rkn::tableau::DEP_RKN64.name,
+            Self::Dopri54 => rkn::tableau::DOPRI54.name,
+        }
+    }
+}
+
+/// One integration of the crossing: its scheme, how it steps and how
+/// densely its steps are sampled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pass {
+    /// The integrator.
+    pub scheme: Scheme,
+    /// The step control.
+    pub control: StepControl,
+    /// The longest spacing of the samples, s.
+    pub spacing: f64,
+}
+
+impl Pass {
+    /// The fixed step, if it has one.
+    pub fn step(&self) -> Option<f64> {
+        match self.control {
+            StepControl::Fixed { step } => Some(step),
+            StepControl::Adaptive { .. } => None,
+        }
+    }
+}
+
+/// What a crossing's integration depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plan {
+    /// `solver.step`, `solver.tolerance` or neither.
+    pub integration: Integration,
+    /// `T_min`, the unit of `solver.step`.
+    pub shortest_period: f64,
+    /// `ω̂`.
+    pub coupled_frequency: f64,
+    /// The crossing's duration.
+    pub end_time: f64,
+    /// The coordinates integrated.
+    pub coordinates: usize,
+    /// Whether any damper acts.
+    pub damped: bool,
+    /// The longest sample spacing the static lines allow: the time the
+    /// patch takes to travel its own half-side (at least `10⁻⁴ a`, at most
+    /// `a/64`), so that the moment under it is followed.
+    pub sample_limit: f64,
+}
+
+impl Plan {
+    /// The plan of `system` under `integration`, with vehicle frequencies
+    /// `vehicle_hz` and wheel patches of half-side `patch · a`.
+    pub fn new(
+        system: &MultiAxleSystem,
+        integration: Integration,
+        vehicle_hz: &[f64],
+        patch: f64,
+    ) -> Self {
+        let own = vehicle_hz.iter().copied().fold(0.0, f64::max) * 2.0 * PI;
+        let bridge = system.p2.iter().copied().fold(0.0, f64::max).sqrt();
+        let passage = system.wavenumber.iter().copied().fold(0.0, f64::max) * system.speed;
+        let fastest = bridge.max(own).max(passage);
+        let travel = patch.clamp(1e-4, 1.0 / 64.0) * system.span / system.speed;
+        Self {
+            integration,
+            shortest_period: 2.0 * PI / fastest,
+            coupled_frequency: coupled_frequency(system).max(fastest),
+            end_time: system.end_time(),
+            coordinates: rkn::DampedSecondOrderSystem::dimension(system),
+            damped: system.is_damped(),
+            sample_limit: travel,
+        }
+    }
+
+    /// The fixed RKN4 pass at `step` s, sampled at its steps' ends (and
+    /// more densely where the patch's travel needs).
+    pub fn fixed(&self, step: f64) -> Pass {
+        Pass {
+            scheme: Scheme::Rkn4,
+            control: StepControl::Fixed { step },
+            spacing: step.min(self.sample_limit),
+        }
+    }
+
+    /// The first fixed step, s: the user's `solver.step`, refused when
+    /// unstable; or, at defaults, [`DEFAULT_STEP`] of `T_min`, within the
+    /// stability limit and [`MIN_STEPS`] per crossing.
+    pub fn first_step(&self) -> Result<f64, Error> {
+        let stable = STEP_LIMIT / self.coupled_frequency;
+        let fewest = self.end_time / MIN_STEPS;
+        match self.integration {
+            Integration::Fixed { step } => {
+                let h = (step * self.shortest_period).min(fewest);
+                if h > stable {
+                    return Err(self.unstable(step, h));
+                }
+                Ok(h)
+            }
+            _ => Ok((DEFAULT_STEP * self.shortest_period)
+                .min(stable)
+                .min(fewest)),
+        }
+    }
+
+    /// The adaptive pass at `tolerance` with absolute tolerance `atol`, and
+    /// its companion.
+    pub fn adaptive(&self, tolerance: f64, atol: f64) -> (Pass, Pass) {
+        let max_step = self.adaptive_cap();
+        let scheme = if self.damped {
+            Scheme::Dopri54
+        } else {
+            Scheme::Rkn64
+        };
+        let spacing = (ADAPTIVE_SPACING * self.shortest_period).min(self.sample_limit);
+        let pass = |tighter: f64, cap: f64, spacing: f64| Pass {
+            scheme,
+            control: StepControl::Adaptive {
+                rtol: tolerance / tighter,
+                atol: atol / tighter,
+                initial_step: None,
+                max_step: cap,
+            },
+            spacing,
+        };
+        (
+            pass(1.0, max_step, spacing),
+            pass(COMPANION_TIGHTER, 0.5 * max_step, 0.5 * spacing),
+        )
+    }
+
+    /// The adaptive pair's largest step, s: half the shortest period, and
+    /// at most a [`MIN_STEPS`]th of the crossing.
+    pub fn adaptive_cap(&self) -> f64 {
+        (ADAPTIVE_MAX_STEP * self.shortest_period).min(self.end_time / MIN_STEPS)
+    }
+
+    /// Whether a fixed pass at `step` s and its companion at half of it fit
+    /// the cost limits; if not, which limit they break.
+    pub fn cost_of(&self, step: f64) -> Result<(), CostLimit> {
+        let steps = 3.0 * self.end_time / step;
+        if steps > MAX_STEPS as f64 {
+            return Err(CostLimit::Steps(steps));
+        }
+        let work = steps * self.coordinates as f64;
+        if work > MAX_WORK {
+            return Err(CostLimit::Work(work));
+        }
+        Ok(())
+    }
+
+    /// `step` s as a fraction of `T_min`.
+    pub fn fraction(&self, step: f64) -> f64 {
+        step / self.shortest_period
+    }
+
+    fn unstable(&self, step: f64, h: f64) -> Error {
+        Error::UnstableStep {
+            step: display_number(step),
+            seconds: h,
+            frequency: self.coupled_frequency,
+            limit: STEP_LIMIT,
+            largest: round_down(STEP_LIMIT / self.coupled_frequency / self.shortest_period),
+        }
+    }
+}
+
+/// A cost limit a pass and its companion would break.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CostLimit {
+    /// About this many steps, above [`MAX_STEPS`].
+    Steps(f64),
+    /// About this many step-coordinates, above [`MAX_WORK`].
+    Work(f64),
+}
+
+impl std::fmt::Display for CostLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Steps(steps) => write!(
+                f,
+                "about {} steps, above the {} a run and its companion may take",
+                display_number(steps.round()),
+                display_number(MAX_STEPS as f64)
+            ),
+            Self::Work(work) => write!(
+                f,
+                "about {} step-coordinates, above the {} a run and its companion may cost",
+                display_number(work.round()),
+                display_number(MAX_WORK)
+            ),
+        }
+    }
+}
+
+/// The highest frequency of `system` frozen with every wheel on the deck
+/// and every `sin k_j x` at 1: `sqrt` of the largest eigenvalue modulus of
+/// `A` in `q'' = −A q`,
+///
+/// $$ A = \begin{pmatrix} \mathrm{diag}(p^2) + Σ_w k_w L_w Y_w^T & −Σ_w k_w L_w e_w^T \\
+///        −M^{-1} Σ_w k_w e_w Y_w^T & M^{-1} K \end{pmatrix}, $$
+///
+/// with `L_w` the wheel's modal loads per unit force and `Y_w` its lane
+/// values (module docs).
+pub fn coupled_frequency(system: &MultiAxleSystem) -> f64 {
+    let n = system.modes();
+    let nv = system.vehicle_dofs;
+    let size = n + nv;
+    let mut a = nalgebra::DMatrix::<f64>::zeros(size, size);
+    for j in 0..n {
+        a[(j, j)] = system.p2[j];
+    }
+    let (m_inv, k) = system.vehicle_matrices();
+    for i in 0..nv {
+        for c in 0..nv {
+            a[(n + i, n + c)] = (0..nv).map(|l| m_inv[(i, l)] * k[(l, c)]).sum();
+        }
+    }
+    for wheel in &system.wheels {
+        let kw = wheel.stiffness;
+        if kw == 0.0 {
+            continue;
+        }
+        let reaction: Vec<f64> = (0..nv)
+            .map(|i| (0..nv).map(|l| m_inv[(i, l)] * wheel.contact[l]).sum())
+            .collect();
+        for j in 0..n {
+            for c in 0..n {
+                a[(j, c)] += kw * wheel.load[j] * wheel.shape[c];
+            }
+            for (i, &e) in wheel.contact.iter().enumerate() {
+                a[(j, n + i)] -= kw * wheel.load[j] * e;
+            }
+        }
+        for (i, r) in reaction.iter().enumerate() {
+            for c in 0..n {
+                a[(n + i, c)] -= kw * r * wheel.shape[c];
+            }
+        }
+    }
+    let largest = a
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    largest.sqrt()
+}
+
+/// `x` rounded down to two significant figures, for advice.
+pub fn round_down(x: f64) -> String {
+    let exponent = x.log10().floor() - 1.0;
+    let digits = (x / 10f64.powf(exponent)).floor();
+    // Through the decimal text, so that 0.21 prints as typed.
+    let value: f64 = format!("{digits}e{exponent}").parse().unwrap_or(x);
+    display_number(value)
+}

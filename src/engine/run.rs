@@ -1,0 +1,272 @@
+//! A crossing run: the reported pass and its companion, refined until every
+//! estimate is within `solver.max_error` when the user left the
+//! discretisation to the engine ([`super::plan`]), or held to the user's
+//! `solver.step` or `solver.tolerance` as given.
+
+use super::crossing::{Crossing, PassPeaks};
+use super::estimate::Estimate;
+use super::peaks::Maximum;
+use super::plan::{CostLimit, Scheme, round_down};
+use super::record::VehicleSample;
+use crate::Error;
+use crate::config::{Integration, display_number};
+
+/// How the reported pass was integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Discretisation {
+    /// Its scheme.
+    pub scheme: Scheme,
+    /// Its fixed step, s; `None` for the adaptive pair.
+    pub step: Option<f64>,
+    /// The same as a fraction of the shortest period.
+    pub step_fraction: Option<f64>,
+    /// `solver.tolerance` of the adaptive pair.
+    pub tolerance: Option<f64>,
+    /// How many times the engine halved the step.
+    pub refinements: usize,
+}
+
+/// A finished run: the reported pass's peaks and their estimates.
+#[derive(Debug, Clone)]
+pub struct CrossingRun {
+    /// The reported pass's maxima, in the crossing's layout order.
+    pub maxima: Vec<Maximum>,
+    /// Their estimates and scales, and the flights'.
+    pub estimate: Estimate,
+    /// Accepted steps of the reported pass and of its companion.
+    pub steps: (usize, usize),
+    /// When a wheel's linear contact force first went below zero.
+    pub contact_lost: Option<f64>,
+    /// The reported pass's recorded time histories.
+    pub samples: Vec<VehicleSample>,
+    /// How it was integrated.
+    pub discretisation: Discretisation,
+}
+
+impl Crossing {
+    /// Runs the crossing, recording at most `record` samples of it, held to
+    /// `max_error` ([module docs](self)).
+    pub fn run(&self, record: Option<usize>, max_error: f64) -> Result<CrossingRun, Error> {
+        self.check_memory(record)?;
+        match self.plan.integration {
+            Integration::Adaptive { tolerance } => self.run_adaptive(tolerance, record, max_error),
+            Integration::Fixed { .. } | Integration::Auto => self.run_fixed(record, max_error),
+        }
+    }
+
+    /// At the user's tolerance.
+    fn run_adaptive(
+        &self,
+        tolerance: f64,
+        record: Option<usize>,
+        max_error: f64,
+    ) -> Result<CrossingRun, Error> {
+        let atol = tolerance * self.largest_statics.0;
+        let (run, companion) = self.plan.adaptive(tolerance, atol);
+        self.plan
+            .cost_of(self.plan.adaptive_cap())
+            .map_err(|limit| self.refused("solver.tolerance", display_number(tolerance), limit))?;
+        let (run, companion) = (self.pass(run, record)?, self.pass(companion, None)?);
+        let discretisation = Discretisation {
+            scheme: run_scheme(&self.plan),
+            step: None,
+            step_fraction: None,
+            tolerance: Some(tolerance),
+            refinements: 0,
+        };
+        let estimate = Estimate::new(self, &run, &companion);
+        let outcome = self.outcome(run, companion, estimate, discretisation);
+        if !outcome.estimate.holds(max_error) {
+            let tighter = tolerance * (max_error / outcome.estimate.relative).min(0.1);
+            return Err(self.inaccurate(
+                &outcome,
+                max_error,
+                format!(
+                    "lower solver.tolerance (now {}), e.g. --set solver.tolerance={}",
+                    display_number(tolerance),
+                    round_down(tighter.max(1e-14))
+                ),
+            ));
+        }
+        Ok(outcome)
+    }
+
+    /// At a fixed step: the user's, or the engine's, refined by halving.
+    fn run_fixed(&self, record: Option<usize>, max_error: f64) -> Result<CrossingRun, Error> {
+        let mut step = self.plan.first_step()?;
+        let given = matches!(self.plan.integration, Integration::Fixed { .. });
+        if let Err(limit) = self.plan.cost_of(step) {
+            let (key, value) = match self.plan.integration {
+                Integration::Fixed { step } => ("solver.step", display_number(step)),
+                _ => (
+                    "the engine's first step",
+                    round_down(self.plan.fraction(step)),
+                ),
+            };
+            return Err(self.refused(key, value, limit));
+        }
+        let mut run = self.pass(self.plan.fixed(step), record)?;
+        let mut companion = self.pass(self.plan.fixed(0.5 * step), record)?;
+        let mut refinements = 0;
+        loop {
+            let estimate = Estimate::new(self, &run, &companion);
+            let holds = estimate.holds(max_error);
+            let next = self.plan.cost_of(0.5 * step);
+            if holds || given || next.is_err() {
+                let discretisation = Discretisation {
+                    scheme: Scheme::Rkn4,
+                    step: Some(step),
+                    step_fraction: Some(self.plan.fraction(step)),
+                    tolerance: None,
+                    refinements,
+                };
+                let outcome = self.outcome(run, companion, estimate, discretisation);
+                return match next {
+                    _ if holds => Ok(outcome),
+                    _ if given => Err(self.too_coarse(&outcome, max_error, step)),
+                    Err(limit) => Err(self.limit_reached(&outcome, max_error, step, limit)),
+                    Ok(()) => unreachable!("refined unless held, given or at a limit"),
+                };
+            }
+            step *= 0.5;
+            refinements += 1;
+            run = companion;
+            companion = self.pass(self.plan.fixed(0.5 * step), record)?;
+        }
+    }
+
+    /// The run of `run` against `companion`.
+    fn outcome(
+        &self,
+        run: PassPeaks,
+        companion: PassPeaks,
+        estimate: Estimate,
+        discretisation: Discretisation,
+    ) -> CrossingRun {
+        CrossingRun {
+            estimate,
+            steps: (run.steps, companion.steps),
+            contact_lost: run.contact_lost,
+            maxima: run.maxima,
+            samples: run.samples,
+            discretisation,
+        }
+    }
+
+    /// The user's fixed step is too coarse for `max_error`.
+    fn too_coarse(&self, outcome: &CrossingRun, max_error: f64, step: f64) -> Error {
+        let Integration::Fixed { step: given } = self.plan.integration else {
+            unreachable!("only a given step is too coarse");
+        };
+        if let Some(differ) = outcome.estimate.flights_differ {
+            return self.flights_differ(differ);
+        }
+        let taken = self.plan.fraction(step);
+        let factor = 0.8 * (max_error / outcome.estimate.relative).powf(0.25);
+        let now = if taken < given {
+            format!(
+                "now {}, of which {} was taken",
+                display_number(given),
+                round_down(taken)
+            )
+        } else {
+            format!("now {}", display_number(given))
+        };
+        self.inaccurate(
+            outcome,
+            max_error,
+            format!(
+                "lower solver.step ({now}), e.g. --set solver.step={}, or give neither \
+                 solver.step nor solver.tolerance and the engine refines the step itself",
+                round_down(taken * factor.clamp(1e-6, 0.5))
+            ),
+        )
+    }
+
+    /// The engine's refinement stopped at a cost limit.
+    fn limit_reached(
+        &self,
+        outcome: &CrossingRun,
+        max_error: f64,
+        step: f64,
+        limit: CostLimit,
+    ) -> Error {
+        let estimate = if outcome.estimate.flights_differ.is_some() {
+            f64::INFINITY
+        } else {
+            outcome.estimate.relative
+        };
+        let raise = if estimate.is_finite() {
+            format!(
+                "raise the bound, --set solver.max_error={}",
+                round_up(estimate)
+            )
+        } else {
+            "the flights of a wheel were not resolved".to_string()
+        };
+        Error::RefinementStopped {
+            what: outcome.estimate.worst.clone(),
+            estimate,
+            bound: max_error,
+            refinements: outcome.discretisation.refinements,
+            step: round_down(self.plan.fraction(step)),
+            seconds: step,
+            limit: limit.to_string(),
+            advice: format!(
+                "{raise}, retain fewer modes (--set solver.n=...), or start the vehicle closer \
+                 to the bridge"
+            ),
+        }
+    }
+
+    fn inaccurate(&self, outcome: &CrossingRun, max_error: f64, advice: String) -> Error {
+        if let Some(differ) = outcome.estimate.flights_differ {
+            return self.flights_differ(differ);
+        }
+        Error::Inaccurate {
+            what: outcome.estimate.worst.clone(),
+            estimate: outcome.estimate.relative,
+            bound: max_error,
+            advice,
+        }
+    }
+
+    fn flights_differ(&self, (w, run, companion): (usize, usize, usize)) -> Error {
+        let wheel = &self.system.wheels[w];
+        Error::FlightsDiffer {
+            axle: wheel.axle,
+            wheel: super::side_name(wheel.side),
+            run,
+            companion,
+        }
+    }
+
+    /// A run the cost limits refuse before it starts.
+    fn refused(&self, key: &str, value: String, limit: CostLimit) -> Error {
+        Error::Usage(format!(
+            "{key} = {value}: the crossing ({} s from vehicle.start = {} at speed {}) and its \
+             error estimate would take {limit}: raise the speed, start closer to the bridge, \
+             retain fewer modes (solver.n, solver.m), or raise solver.step",
+            display_number(self.plan.end_time),
+            display_number(self.system.start),
+            display_number(self.system.speed),
+        ))
+    }
+}
+
+/// The scheme of an adaptive plan's run.
+fn run_scheme(plan: &super::plan::Plan) -> Scheme {
+    if plan.damped {
+        Scheme::Dopri54
+    } else {
+        Scheme::Rkn64
+    }
+}
+
+/// `x` rounded up to two significant figures, for advice.
+fn round_up(x: f64) -> String {
+    let exponent = x.log10().floor() - 1.0;
+    let digits = (x / 10f64.powf(exponent)).ceil();
+    let value: f64 = format!("{digits}e{exponent}").parse().unwrap_or(x);
+    display_number(value)
+}
