@@ -434,7 +434,7 @@ pub fn summarise(
     let context = Context {
         title: scenario.title.clone(),
         max_error,
-        truncation: 0.0,
+        truncation: run.truncation,
     };
     let samples = std::mem::take(&mut run.samples);
     Ok((Summary::new(crossing, &run, context), samples))

@@ -22,6 +22,7 @@ use super::record::{VehicleRecorder, VehicleSample};
 use super::sampler::{Marks, Sampler, StepSampler};
 use super::statics::{StaticExtreme, WheelLines};
 use super::system::MultiAxleSystem;
+use super::truncation::{ForceHistory, Probe};
 use super::vehicle::CrossingVehicle;
 use crate::Error;
 use crate::config::{Contact, Scenario};
@@ -68,6 +69,11 @@ pub struct Crossing {
     /// `[point][mode]`: `Y_j(y_i) sin(k_j a/2) / p_j²`, the inertia part's
     /// weight on each mode's `Φ'' + 2ζpΦ'` (and the moment's likewise).
     inertia: (Vec<Vec<f64>>, Vec<Vec<f64>>),
+    /// The damping ratios of the modes the truncation estimate adds.
+    pub probe_damping: Vec<f64>,
+    /// Their response on a run, added to the points' responses (the deck's
+    /// shift is in the system); none in a run.
+    pub probe: Option<Arc<Probe>>,
 }
 
 /// What one pass found.
@@ -83,6 +89,8 @@ pub struct PassPeaks {
     pub flights: Vec<Flight>,
     /// The recorded time histories (empty unless asked for).
     pub samples: Vec<VehicleSample>,
+    /// Every wheel's force at every sample, for the truncation estimate.
+    pub history: ForceHistory,
 }
 
 /// The order of the followed quantities: the total force `max, −min`;
@@ -165,7 +173,17 @@ impl Crossing {
             over_p2(&deck.modes.deflection_shape),
             over_p2(&deck.modes.moment_shape),
         );
+        let all: Vec<f64> = deck
+            .modes
+            .omega
+            .iter()
+            .chain(&deck.probe.omega)
+            .copied()
+            .collect();
+        let probe_damping = scenario.damping.ratios(&all)[deck.modes.len()..].to_vec();
         let mut crossing = Self {
+            probe_damping,
+            probe: None,
             inertia,
             axle_loads: vehicle.model.static_axle_loads(),
             deck,
@@ -278,6 +296,8 @@ impl Crossing {
         let mut maxima = Maxima::new(layout.count());
         let mut sampler = Sampler::new(self, pass.spacing);
         sampler.recorder = record.map(|cap| VehicleRecorder::new(self.system.end_time(), cap));
+        sampler.history =
+            (!self.deck.probe.is_empty() && self.probe.is_none()).then(ForceHistory::default);
         let mut boundaries: Vec<f64> = self.system.segments().iter().map(|s| s.0).collect();
         boundaries.push(self.system.end_time());
         let marks = Marks {
@@ -301,6 +321,7 @@ impl Crossing {
             samples: sampler
                 .recorder
                 .map_or_else(Vec::new, VehicleRecorder::finish),
+            history: sampler.history.unwrap_or_default(),
         })
     }
 
@@ -394,8 +415,12 @@ impl Crossing {
             |shape: &[f64]| -> f64 { shape.iter().zip(driven.iter()).map(|(s, d)| s * d).sum() };
         for i in 0..layout.points {
             let (sd, sm) = lines.response_with(on, i, positions, forces);
-            let w = self.deck.deflection_unit * sd - dot(&self.inertia.0[i]);
-            let m = sm - dot(&self.inertia.1[i]);
+            let (dw, dm) = self
+                .probe
+                .as_ref()
+                .map_or((0.0, 0.0), |p| p.direct_at(i, t));
+            let w = self.deck.deflection_unit * sd - dot(&self.inertia.0[i]) + dw;
+            let m = sm - dot(&self.inertia.1[i]) + dm;
             let k = layout.point(i);
             out[k..k + 4].copy_from_slice(&[w, -w, m, -m]);
         }

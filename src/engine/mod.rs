@@ -40,6 +40,7 @@ mod sampler;
 pub mod setup;
 pub mod statics;
 pub mod system;
+pub mod truncation;
 pub mod vehicle;
 
 pub use crossing::{Crossing, Layout, NEGLIGIBLE_STATIC, PassPeaks};

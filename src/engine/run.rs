@@ -6,10 +6,12 @@
 use super::crossing::{Crossing, PassPeaks};
 use super::estimate::Estimate;
 use super::peaks::Maximum;
-use super::plan::{CostLimit, Scheme, round_down};
+use super::plan::{CostLimit, Pass, Scheme, round_down};
 use super::record::VehicleSample;
+use super::truncation::Probe;
 use crate::Error;
 use crate::config::{Integration, display_number};
+use std::sync::Arc;
 
 /// How the reported pass was integrated.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +43,9 @@ pub struct CrossingRun {
     pub samples: Vec<VehicleSample>,
     /// How it was integrated.
     pub discretisation: Discretisation,
+    /// The largest change of a peak over its scale with more modes
+    /// ([`super::truncation`]); 0 where the probe adds none.
+    pub truncation: f64,
 }
 
 impl Crossing {
@@ -66,6 +71,7 @@ impl Crossing {
         self.plan
             .cost_of(self.plan.adaptive_cap())
             .map_err(|limit| self.refused("solver.tolerance", display_number(tolerance), limit))?;
+        let pass = run;
         let (run, companion) = (self.pass(run, record)?, self.pass(companion, None)?);
         let discretisation = Discretisation {
             scheme: run_scheme(&self.plan),
@@ -75,7 +81,13 @@ impl Crossing {
             refinements: 0,
         };
         let estimate = Estimate::new(self, &run, &companion);
-        let outcome = self.outcome(run, companion, estimate, discretisation);
+        let truncation = if estimate.holds(max_error) {
+            self.truncation(&run, pass, &estimate.scales)?
+        } else {
+            0.0
+        };
+        let mut outcome = self.outcome(run, companion, estimate, discretisation);
+        outcome.truncation = truncation;
         if !outcome.estimate.holds(max_error) {
             let tighter = tolerance * (max_error / outcome.estimate.relative).min(0.1);
             return Err(self.inaccurate(
@@ -120,7 +132,13 @@ impl Crossing {
                     tolerance: None,
                     refinements,
                 };
-                let outcome = self.outcome(run, companion, estimate, discretisation);
+                let truncation = if holds {
+                    self.truncation(&run, self.plan.fixed(step), &estimate.scales)?
+                } else {
+                    0.0
+                };
+                let mut outcome = self.outcome(run, companion, estimate, discretisation);
+                outcome.truncation = truncation;
                 return match next {
                     _ if holds => Ok(outcome),
                     _ if given => Err(self.too_coarse(&outcome, max_error, step)),
@@ -150,7 +168,45 @@ impl Crossing {
             maxima: run.maxima,
             samples: run.samples,
             discretisation,
+            truncation: 0.0,
         }
+    }
+
+    /// The truncation estimate of the reported pass `run`, integrated by
+    /// `pass`, on the peaks' `scales` ([`super::truncation`]).
+    fn truncation(&self, run: &PassPeaks, pass: Pass, scales: &[f64]) -> Result<f64, Error> {
+        if self.deck.probe.is_empty() {
+            return Ok(0.0);
+        }
+        let probe = Arc::new(Probe::new(
+            self,
+            &self.deck.probe,
+            &self.probe_damping,
+            &run.history,
+        ));
+        let mut richer = self.clone();
+        richer.system.shift = Some(probe.clone());
+        richer.probe = Some(probe);
+        let shifted = richer.pass(pass, None)?;
+        if std::env::var("BRIDGEDYN_DEBUG_TRUNCATION").is_ok() {
+            for (k, (a, b)) in run.maxima.iter().zip(&shifted.maxima).enumerate() {
+                eprintln!(
+                    "{k}: {} -> {} ({:e})",
+                    a.value,
+                    b.value,
+                    (a.value - b.value).abs() / scales[k]
+                );
+            }
+        }
+        let largest = run
+            .maxima
+            .iter()
+            .zip(&shifted.maxima)
+            .zip(scales)
+            .filter(|((a, b), _)| a.value.is_finite() && b.value.is_finite())
+            .map(|((a, b), scale)| (a.value - b.value).abs() / scale)
+            .fold(0.0, f64::max);
+        Ok(super::truncation::SAFETY * largest)
     }
 
     /// The user's fixed step is too coarse for `max_error`.

@@ -8,6 +8,7 @@ use super::contact::{Contacts, LOCATION, Restart, locate};
 use super::crossing::Crossing;
 use super::peaks::Maxima;
 use super::record::{Instant, VehicleRecorder};
+use super::truncation::ForceHistory;
 use super::{CrossingObserver, Span};
 use rkn::{DampedSecondOrderSystem, Flow, Observer, Step};
 
@@ -23,6 +24,8 @@ pub(super) struct Sampler {
     /// The longest spacing of the samples, s.
     spacing: f64,
     pub recorder: Option<VehicleRecorder>,
+    /// Every wheel's force at every sample, for the truncation estimate.
+    pub history: Option<ForceHistory>,
     pub contacts: Contacts,
     /// The first time the linear force of a wheel went below zero.
     pub contact_lost: Option<f64>,
@@ -64,6 +67,7 @@ impl Sampler {
         Self {
             spacing,
             recorder: None,
+            history: None,
             contacts: Contacts::new(crossing.contact, each),
             contact_lost: None,
             span_start: 0.0,
@@ -196,6 +200,9 @@ impl Sampler {
             &mut self.values,
         );
         self.record(crossing, step, t);
+        if let Some(history) = &mut self.history {
+            history.push(t, on, &self.forces);
+        }
         maxima.observe(t, &self.values, kind.kink, kind.restart);
     }
 

@@ -53,13 +53,9 @@ pub fn deck_key(scenario: &Scenario) -> Result<String, Error> {
 pub fn deck(scenario: &Scenario) -> Result<Deck, Error> {
     let lanes = distinct(&wheel_lanes(scenario)?);
     let (centre, patch) = centre_and_patch(scenario);
-    Deck::new(
-        scenario,
-        (&lanes, centre),
-        patch,
-        &retained_modes(scenario),
-        &[],
-    )
+    let retained = retained_modes(scenario);
+    let probe = super::truncation::probe_modes(scenario, &retained);
+    Deck::new(scenario, (&lanes, centre), patch, &retained, &probe)
 }
 
 /// The crossing of `scenario` on `deck` (its [`deck`], perhaps shared).

@@ -10,6 +10,8 @@ use vehicle::Vehicle;
 /// One wheel as the bridge and the vehicle see it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelCoupling {
+    /// Its index, front axle first.
+    pub index: usize,
     /// The axle it belongs to.
     pub axle: usize,
     /// `d_w`: metres behind the front axle.
@@ -78,6 +80,9 @@ pub struct MultiAxleSystem {
     pub initial_offset: Vec<f64>,
     /// Whether the road is level everywhere.
     flat: bool,
+    /// How much further the deck under each wheel moves with the modes the
+    /// truncation estimate adds ([`super::truncation`]); none in a run.
+    pub shift: Option<std::sync::Arc<super::truncation::Probe>>,
     /// The vehicle's `K` on a rigid road, for its equilibrium on a road.
     assembled_stiffness: nalgebra::DMatrix<f64>,
 }
@@ -108,7 +113,9 @@ impl MultiAxleSystem {
             .wheels
             .iter()
             .zip(&lane_index)
-            .map(|(wheel, &l)| WheelCoupling {
+            .enumerate()
+            .map(|(index, (wheel, &l))| WheelCoupling {
+                index,
                 axle: wheel.axle,
                 behind: wheel.position,
                 lane: deck.lanes[l],
@@ -174,6 +181,7 @@ impl MultiAxleSystem {
             span,
             weight: assembled.weight,
             flat: surface.is_flat(),
+            shift: None,
             surface,
             initial,
             initial_offset: vehicle.initial_offset.clone(),
@@ -338,11 +346,19 @@ impl MultiAxleSystem {
         (x, x_mid): (f64, f64),
         (r, rate): (f64, f64),
     ) -> (f64, f64) {
-        if self.flat {
-            return (r, rate);
+        let (mut g, mut g_rate) = (r, rate);
+        if !self.flat {
+            let (h, slope) = self.surface.at_within(wheel.side, x, x_mid);
+            g -= h;
+            g_rate -= self.speed * slope;
         }
-        let (h, slope) = self.surface.at_within(wheel.side, x, x_mid);
-        (r - h, rate - self.speed * slope)
+        if let Some(probe) = &self.shift {
+            let t = (x + wheel.behind - self.start) / self.speed;
+            let (d, rate) = probe.shift_at(wheel.index, t);
+            g += d;
+            g_rate += rate;
+        }
+        (g, g_rate)
     }
 
     fn contact_force(

@@ -16,8 +16,10 @@ use std::io::Write;
 /// largest axle force over that axle's static load, contact loss and the
 /// number of flights (`solver.contact = "unilateral"`), the point's dynamic
 /// and static extremes in the config's units, the case's largest relative
-/// error estimate, and its status.
-pub const RESULT_COLUMNS: [&str; 20] = [
+/// error estimate and truncation estimate, the step it took (s; empty for
+/// the adaptive pair) and how many times the engine refined it, and its
+/// status.
+pub const RESULT_COLUMNS: [&str; 23] = [
     "y",
     "afd_max",
     "afm_max",
@@ -36,6 +38,9 @@ pub const RESULT_COLUMNS: [&str; 20] = [
     "static_deflection",
     "static_moment",
     "error_estimate",
+    "truncation_estimate",
+    "step_s",
+    "refinements",
     "status",
     "error",
 ];
@@ -139,7 +144,7 @@ pub fn case_cells(case: &CaseOutcome) -> Vec<Vec<Cell>> {
 }
 
 /// The result fields of one point of a summary, in [`RESULT_COLUMNS`] order.
-fn row(s: &Summary, p: &PointSummary, axle_force_max: f64) -> [Cell; 20] {
+fn row(s: &Summary, p: &PointSummary, axle_force_max: f64) -> [Cell; 23] {
     let optional = |v: Option<f64>| v.map_or(Cell::Null, Cell::Number);
     [
         Cell::Number(p.y),
@@ -160,6 +165,9 @@ fn row(s: &Summary, p: &PointSummary, axle_force_max: f64) -> [Cell; 20] {
         Cell::Number(p.static_deflection),
         Cell::Number(p.static_moment),
         Cell::Number(s.error_estimate),
+        Cell::Number(s.truncation_estimate),
+        optional(s.step_s),
+        Cell::Count(s.refinements),
         Cell::Text("ok".into()),
         Cell::Null,
     ]

@@ -62,7 +62,7 @@ impl Kind {
     /// The type of a result column.
     pub fn of_result(name: &str) -> Self {
         match name {
-            "flights" => Kind::Int,
+            "flights" | "refinements" => Kind::Int,
             "contact_lost" => Kind::Bool,
             "status" | "error" => Kind::Text,
             _ => Kind::Double,

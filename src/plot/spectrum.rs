@@ -17,7 +17,7 @@ const MAX_LINES_PER_PANEL: usize = 10;
 
 /// The columns a sweep CSV may have after the swept keys
 /// ([`crate::output::csv::RESULT_COLUMNS`]; older files have fewer).
-const RESULT_COLUMNS: [&str; 20] = crate::output::csv::RESULT_COLUMNS;
+const RESULT_COLUMNS: [&str; 23] = crate::output::csv::RESULT_COLUMNS;
 
 /// A sweep CSV, as far as the figures need it.
 #[derive(Debug, Clone)]

@@ -11,6 +11,8 @@
 //!   El-Mikkawy and Prince (1987), for error control;
 //! - [`tableau::DOPRI54`], the Dormand-Prince pair RK5(4) in Nyström form,
 //!   for error control on damped systems;
+//! - [`oscillator`], one damped oscillator advanced exactly over a step of
+//!   linear forcing (Nigam-Jennings in φ-function form);
 //! - [`integrate`], one loop for fixed and adaptive steps, which lands exactly
 //!   on the stop time, never allocates, and calls an [`Observer`] with every
 //!   accepted step and its quintic Hermite dense output ([`dense`]).
@@ -33,6 +35,7 @@
 pub mod dense;
 mod error;
 mod integrate;
+pub mod oscillator;
 pub mod stability;
 mod system;
 pub mod tableau;
