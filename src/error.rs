@@ -93,6 +93,22 @@ pub enum Error {
         advice: String,
     },
 
+    /// The engine could not grow the modes until the truncation estimate
+    /// met its bound.
+    #[error(
+        "the modal truncation estimate is still {estimate:.2e} (relative), above half of \
+         solver.max_error ({bound:e}), after {rounds} round(s) of adding modes to {modes}: \
+         {reason}; give solver.m and solver.n to choose the modes yourself (a truncation \
+         estimate above solver.max_error is then only warned of), or raise solver.max_error"
+    )]
+    ModesStopped {
+        estimate: f64,
+        bound: f64,
+        rounds: usize,
+        modes: usize,
+        reason: String,
+    },
+
     /// Some cases of a sweep failed; the outputs hold every case, the failed
     /// ones marked.
     #[error(
@@ -194,6 +210,7 @@ impl Error {
             | Self::FlightsDiffer { .. }
             | Self::UnstableStep { .. }
             | Self::RefinementStopped { .. }
+            | Self::ModesStopped { .. }
             | Self::NonReciprocal { .. } => exit::NUMERICAL,
             Self::CasesFailed { exit_code, .. } | Self::Resumed { exit_code, .. } => *exit_code,
             Self::Modes(_) => exit::USAGE,

@@ -430,7 +430,8 @@ pub fn summarise(
     record: Option<usize>,
 ) -> Result<(Summary, Vec<crate::engine::VehicleSample>), crate::Error> {
     let max_error = scenario.solver.max_error;
-    let mut run = crossing.run(record, max_error)?;
+    let (crossing, mut run) = crate::engine::select::run(crossing.clone(), scenario, record)?;
+    let crossing = &crossing;
     let context = Context {
         title: scenario.title.clone(),
         max_error,

@@ -313,8 +313,17 @@ impl Crossing {
         let end = self
             .integrate(pass, &mut observer)
             .map_err(Error::Integration)?;
+        let last = sampler.previous.take().expect("a pass takes a step");
+        let step = last.step();
+        let steps = super::peaks::Steps {
+            current: (&step, &last.on, &last.flying),
+            previous: None,
+        };
+        let maxima = maxima.finish(&steps, &mut |k, t, stored| {
+            sampler.evaluate(self, k, t, stored)
+        });
         Ok(PassPeaks {
-            maxima: maxima.finish(),
+            maxima,
             steps: end.accepted,
             contact_lost: sampler.contact_lost,
             flights: sampler.contacts.flights,

@@ -10,6 +10,7 @@
 use crate::Error;
 use crate::bridge::{LaneModes, ModeId, PointStaticLines, fundamental, static_lines};
 use crate::config::{BridgeModel, Scenario};
+use std::sync::Arc;
 
 /// What a crossing needs of its bridge.
 #[derive(Debug, Clone)]
@@ -21,10 +22,10 @@ pub struct Deck {
     /// The distinct wheel lanes, `y/b`.
     pub lanes: Vec<f64>,
     /// `[lane][point]`: the output points' static lines under a patch on
-    /// each lane.
-    pub lines: Vec<Vec<PointStaticLines>>,
+    /// each lane (shared by decks that differ in their modes only).
+    pub lines: Arc<Vec<Vec<PointStaticLines>>>,
     /// `[lane][0]`: the lines at midspan on the vehicle's centre line.
-    pub centre_lines: Vec<Vec<PointStaticLines>>,
+    pub centre_lines: Arc<Vec<Vec<PointStaticLines>>>,
     /// `y/b` of the output points.
     pub points: Vec<f64>,
     /// `p_11`.
@@ -63,6 +64,7 @@ impl Deck {
             .iter()
             .map(|&lane| lines_on(lane, Some(vec![centre])))
             .collect::<Result<_, _>>()?;
+        let (lines, centre_lines) = (Arc::new(lines), Arc::new(centre_lines));
         let plate = &scenario.plate;
         Ok(Self {
             modes: LaneModes::build(scenario, lanes, patch, retained)?,
@@ -77,6 +79,22 @@ impl Deck {
                 BridgeModel::Plate => "plate",
                 BridgeModel::Beam => "beam",
             },
+        })
+    }
+
+    /// This deck with the modes `retained`, probing `probe`: the static
+    /// lines are shared, only the modes are solved.
+    pub fn with_modes(
+        &self,
+        scenario: &Scenario,
+        patch: f64,
+        retained: &[ModeId],
+        probe: &[ModeId],
+    ) -> Result<Self, Error> {
+        Ok(Self {
+            modes: LaneModes::build(scenario, &self.lanes, patch, retained)?,
+            probe: LaneModes::build(scenario, &self.lanes, patch, probe)?,
+            ..self.clone()
         })
     }
 

@@ -36,6 +36,7 @@ mod peaks;
 pub mod plan;
 mod record;
 pub mod run;
+pub mod select;
 mod sampler;
 pub mod setup;
 pub mod statics;

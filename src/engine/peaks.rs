@@ -1,118 +1,509 @@
-//! The largest value of each followed quantity over a crossing, from
-//! samples of the continuous solution: every step is sampled at evenly
-//! spaced points of its dense output and wherever a static line has a kink.
-//! A smooth maximum is refined by the parabola through its sample and the
-//! two either side; the refinement's own size bounds its error. A maximum at
-//! a kink is the sample itself.
+//! The largest value of each followed quantity over a pass, on the
+//! continuous solution.
+//!
+//! Every accepted step is sampled at its ends and wherever the responses
+//! have a kink (a wheel passing a static line's breakpoint, a span's
+//! boundary, a contact switch), so that between two samples each quantity
+//! is smooth and every maximum is bracketed by a sample that is a local
+//! maximum of the sampled sequence. Each bracket is ranked by the vertex of
+//! the parabola through its three samples, within `O(Δt³)` of the maximum
+//! (a raw sample is only within `O(Δt²)`, enough to misrank the nearly
+//! equal maxima of an oscillating response). Each quantity keeps its
+//! [`CANDIDATES`] best brackets with copies of the steps they span; when
+//! the pass ends they are refined by Brent's method on the steps' dense
+//! output (Brent, *Algorithms for Minimization without Derivatives*, 1973,
+//! ch. 5), best first, until the next one's rank cannot reach the best
+//! refined value. A bracket whose middle sample is a kink is refined on
+//! each side of it. The memory held is bounded by the candidates, whatever
+//! the number of steps.
 
-/// One quantity's best sample and its neighbours.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Extremum {
-    best: (f64, f64),
-    before: Option<(f64, f64)>,
-    after: Option<(f64, f64)>,
-    kink: bool,
-    last: Option<(f64, f64)>,
-    seen: bool,
-}
+use rkn::Step;
 
-/// A quantity's maximum: its value, where (time), and the sampling's error
-/// bound.
+/// Brackets kept per quantity: the maximum and its nearest rivals.
+pub const CANDIDATES: usize = 3;
+/// Brent's tolerance on the peak's time, as a fraction of its bracket: the
+/// value is then exact to about `10⁻⁸` of the quantity's variation over the
+/// bracket, as it is flat at its maximum.
+const TIME_TOLERANCE: f64 = 1e-4;
+/// No stored step.
+const NONE: usize = usize::MAX;
+
+/// A quantity's maximum: its value and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Maximum {
     /// The value; `-∞` when the quantity was never sampled.
     pub value: f64,
     /// The time.
     pub t: f64,
-    /// `|parabola vertex − best sample|`.
-    pub sampling_error: f64,
+}
+
+/// A copy of one accepted step with what held over it, so that any
+/// quantity can be evaluated inside it after the step is gone.
+#[derive(Debug, Clone)]
+pub struct StoredStep {
+    /// `[t0, t1, q0, v0, a0, q1, v1, a1]`.
+    data: Vec<f64>,
+    dim: usize,
+    /// The wheels on the deck over the step.
+    pub on: Vec<bool>,
+    /// The wheels off the ground over it.
+    pub flying: Vec<bool>,
+}
+
+impl StoredStep {
+    /// An empty copy for `dim` coordinates.
+    pub fn new(dim: usize) -> Self {
+        Self {
+            data: vec![0.0; 2 + 6 * dim],
+            dim,
+            on: Vec::new(),
+            flying: Vec::new(),
+        }
+    }
+
+    /// Overwrites this copy with `step`, over which `on` and `flying` hold.
+    pub fn store(&mut self, step: &Step<'_>, on: &[bool], flying: &[bool]) {
+        let d = self.dim;
+        self.data[0] = step.t0;
+        self.data[1] = step.t1;
+        for (k, part) in [step.q0, step.v0, step.a0, step.q1, step.v1, step.a1]
+            .into_iter()
+            .enumerate()
+        {
+            self.data[2 + k * d..2 + (k + 1) * d].copy_from_slice(part);
+        }
+        self.on.clear();
+        self.on.extend_from_slice(on);
+        self.flying.clear();
+        self.flying.extend_from_slice(flying);
+    }
+
+    /// The step as the integrator gave it.
+    pub fn step(&self) -> Step<'_> {
+        let d = self.dim;
+        let part = |k: usize| &self.data[2 + k * d..2 + (k + 1) * d];
+        Step {
+            t0: self.data[0],
+            t1: self.data[1],
+            q0: part(0),
+            v0: part(1),
+            a0: part(2),
+            q1: part(3),
+            v1: part(4),
+            a1: part(5),
+        }
+    }
+
+    fn t0(&self) -> f64 {
+        self.data[0]
+    }
+}
+
+/// The steps a sample can see: the one being sampled and the one before
+/// it in the same span, each with what held over it.
+pub struct Steps<'a> {
+    /// The step being sampled.
+    pub current: (&'a Step<'a>, &'a [bool], &'a [bool]),
+    /// The step before it in the same span, if any.
+    pub previous: Option<&'a StoredStep>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    t: f64,
+    v: f64,
+    kink: bool,
+}
+
+/// A bracketed maximum awaiting refinement.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    /// The parabola's vertex value: the rank.
+    rank: f64,
+    sample: Sample,
+    lo: f64,
+    hi: f64,
+    /// The stored steps spanning the bracket, earlier first.
+    slots: [usize; 2],
+}
+
+/// One quantity's chain of samples and its best brackets.
+#[derive(Debug, Clone, Default)]
+struct Track {
+    before: Option<Sample>,
+    last: Option<Sample>,
+    candidates: Vec<Candidate>,
+}
+
+/// Stored steps shared by candidates, with reference counts; the step
+/// being sampled is stored at most once.
+#[derive(Debug, Default)]
+struct Pool {
+    steps: Vec<StoredStep>,
+    references: Vec<u32>,
+    free: Vec<usize>,
+    /// The slots holding the current and the previous step, once stored.
+    current: Option<usize>,
+    previous: Option<usize>,
+}
+
+impl Pool {
+    fn slot(&mut self, dim: usize) -> usize {
+        self.free.pop().unwrap_or_else(|| {
+            self.steps.push(StoredStep::new(dim));
+            self.references.push(0);
+            self.steps.len() - 1
+        })
+    }
+
+    /// The slots of the steps that hold `[lo, hi]`.
+    fn slots_for(&mut self, steps: &Steps<'_>, (lo, _hi): (f64, f64)) -> [usize; 2] {
+        let (step, on, flying) = steps.current;
+        let current = match self.current {
+            Some(slot) => slot,
+            None => {
+                let slot = self.slot(step.q0.len());
+                self.steps[slot].store(step, on, flying);
+                self.current = Some(slot);
+                slot
+            }
+        };
+        let previous = match (steps.previous, lo < step.t0) {
+            (Some(stored), true) => match self.previous {
+                Some(slot) => slot,
+                None => {
+                    let slot = self.slot(step.q0.len());
+                    self.steps[slot].clone_from(stored);
+                    self.previous = Some(slot);
+                    slot
+                }
+            },
+            _ => NONE,
+        };
+        [previous, current]
+    }
+
+    fn retain(&mut self, slots: [usize; 2]) {
+        for slot in slots.into_iter().filter(|&s| s != NONE) {
+            self.references[slot] += 1;
+        }
+    }
+
+    fn release(&mut self, slots: [usize; 2]) {
+        for slot in slots.into_iter().filter(|&s| s != NONE) {
+            self.references[slot] -= 1;
+            if self.references[slot] == 0 {
+                self.free.push(slot);
+            }
+        }
+    }
+
+    /// A new step begins: what was stored for the last one and nobody
+    /// holds is freed.
+    fn next_step(&mut self) {
+        for slot in [self.current.take(), self.previous.take()].into_iter().flatten() {
+            if self.references[slot] == 0 {
+                self.free.push(slot);
+            }
+        }
+    }
 }
 
 /// Follows many quantities' maxima at once.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Maxima {
-    items: Vec<Extremum>,
+    tracks: Vec<Track>,
+    pool: Pool,
 }
 
 impl Maxima {
     /// For `count` quantities.
     pub fn new(count: usize) -> Self {
-        let empty = Extremum {
-            best: (f64::NAN, f64::NEG_INFINITY),
-            before: None,
-            after: None,
-            kink: false,
-            last: None,
-            seen: false,
-        };
         Self {
-            items: vec![empty; count],
+            tracks: vec![Track::default(); count],
+            pool: Pool::default(),
         }
+    }
+
+    /// A new step is being sampled.
+    pub fn next_step(&mut self) {
+        self.pool.next_step();
     }
 
     /// One sample at `t` of every quantity (`NaN` where a quantity is not
-    /// defined now, which also breaks its neighbour chain); `kink` when `t`
-    /// is at a kink of the responses (no parabola through it).
-    /// `restart` when `t` starts a new span: the chain of neighbours begins
-    /// again there.
-    pub fn observe(&mut self, t: f64, values: &[f64], kink: bool, restart: bool) {
-        for (item, &v) in self.items.iter_mut().zip(values) {
+    /// defined now, which ends its chain); `kink` when `t` is at a kink of
+    /// the responses, `restart` when it starts a new span (the chain of
+    /// neighbours begins again there).
+    pub fn observe(
+        &mut self,
+        t: f64,
+        values: &[f64],
+        (kink, restart): (bool, bool),
+        steps: &Steps<'_>,
+    ) {
+        for k in 0..self.tracks.len() {
+            let v = values[k];
+            if v.is_nan() || restart {
+                self.end_chain(k, steps);
+            }
             if v.is_nan() {
-                item.last = None;
                 continue;
             }
-            if restart {
-                item.last = None;
-                if item.best.0 == t {
-                    item.after = None;
-                }
+            let now = Sample { t, v, kink };
+            let track = &self.tracks[k];
+            if let Some(last) = track.last
+                && last.v >= v
+                && track.before.is_none_or(|b| last.v >= b.v)
+            {
+                let lo = track.before.map_or(last.t, |b| b.t);
+                let rank = vertex(track.before, last, Some(now));
+                self.offer(k, rank, last, (lo, t), steps);
             }
-            if item.seen && item.after.is_none() && item.last == Some(item.best) {
-                item.after = Some((t, v));
-            }
-            if v > item.best.1 {
-                item.best = (t, v);
-                item.before = item.last;
-                item.after = None;
-                item.kink = kink;
-            }
-            item.last = Some((t, v));
-            item.seen = true;
+            let track = &mut self.tracks[k];
+            track.before = track.last;
+            track.last = Some(now);
         }
     }
 
-    /// The maxima, refined.
-    pub fn finish(&self) -> Vec<Maximum> {
-        self.items.iter().map(refine).collect()
+    /// Ends quantity `k`'s chain: its last sample is a candidate if it is
+    /// above the one before.
+    fn end_chain(&mut self, k: usize, steps: &Steps<'_>) {
+        let track = &mut self.tracks[k];
+        let (before, last) = (track.before.take(), track.last.take());
+        if let Some(last) = last
+            && before.is_none_or(|b| last.v >= b.v)
+        {
+            let lo = before.map_or(last.t, |b| b.t);
+            let rank = vertex(before, last, None);
+            self.offer(k, rank, last, (lo, last.t), steps);
+        }
+    }
+
+    /// Offers a bracket `[lo, hi]` about `sample`, ranked `rank`, to
+    /// quantity `k`'s list.
+    fn offer(&mut self, k: usize, rank: f64, sample: Sample, (lo, hi): (f64, f64), steps: &Steps<'_>) {
+        let list = &self.tracks[k].candidates;
+        let weakest = (0..list.len()).min_by(|&a, &b| list[a].rank.total_cmp(&list[b].rank));
+        if list.len() >= CANDIDATES && weakest.is_some_and(|w| list[w].rank >= rank) {
+            return;
+        }
+        let slots = self.pool.slots_for(steps, (lo, hi));
+        self.pool.retain(slots);
+        let candidate = Candidate {
+            rank,
+            sample,
+            lo,
+            hi,
+            slots,
+        };
+        let list = &mut self.tracks[k].candidates;
+        match weakest {
+            Some(w) if list.len() >= CANDIDATES => {
+                let evicted = std::mem::replace(&mut list[w], candidate);
+                self.pool.release(evicted.slots);
+            }
+            _ => list.push(candidate),
+        }
+    }
+
+    /// Ends every chain (the pass is over) and refines the candidates,
+    /// `evaluate(k, t, step)` giving quantity `k` at `t` inside a stored
+    /// step.
+    pub fn finish(
+        mut self,
+        steps: &Steps<'_>,
+        evaluate: &mut dyn FnMut(usize, f64, &StoredStep) -> f64,
+    ) -> Vec<Maximum> {
+        for k in 0..self.tracks.len() {
+            self.end_chain(k, steps);
+        }
+        (0..self.tracks.len())
+            .map(|k| self.refine_track(k, evaluate))
+            .collect()
+    }
+
+    /// Quantity `k`'s maximum: its candidates refined, best rank first,
+    /// until the next rank falls short of the best refined value by more
+    /// than twice the largest rank error seen.
+    fn refine_track(
+        &self,
+        k: usize,
+        evaluate: &mut dyn FnMut(usize, f64, &StoredStep) -> f64,
+    ) -> Maximum {
+        let mut list = self.tracks[k].candidates.clone();
+        list.sort_by(|a, b| b.rank.total_cmp(&a.rank).then(a.sample.t.total_cmp(&b.sample.t)));
+        let mut best = Maximum {
+            value: f64::NEG_INFINITY,
+            t: f64::NAN,
+        };
+        let mut rank_error: f64 = 0.0;
+        for (i, c) in list.iter().enumerate() {
+            if i > 0 && c.rank + 2.0 * rank_error < best.value {
+                break;
+            }
+            let refined = self.refine(k, c, evaluate);
+            rank_error = rank_error.max((refined.value - c.rank).abs());
+            if refined.value > best.value {
+                best = refined;
+            }
+        }
+        best
+    }
+
+    /// The maximum in one candidate's bracket, on each side of a kink.
+    fn refine(
+        &self,
+        k: usize,
+        c: &Candidate,
+        evaluate: &mut dyn FnMut(usize, f64, &StoredStep) -> f64,
+    ) -> Maximum {
+        let steps = &self.pool.steps;
+        let mut f = |t: f64| {
+            let slot = match c.slots {
+                [earlier, _] if earlier != NONE && t < steps[c.slots[1]].t0() => earlier,
+                [_, later] => later,
+            };
+            evaluate(k, t, &steps[slot])
+        };
+        let (t, v) = (c.sample.t, c.sample.v);
+        let sides: &[(f64, f64)] = if c.sample.kink {
+            &[(c.lo, t), (t, c.hi)]
+        } else {
+            &[(c.lo, c.hi)]
+        };
+        let mut best = Maximum { value: v, t };
+        for &(lo, hi) in sides {
+            let start = if c.sample.kink { 0.5 * (lo + hi) } else { t };
+            let start_value = if c.sample.kink { f(start) } else { v };
+            let (at, value) = brent_max(&mut f, lo, start, hi, start_value);
+            if value > best.value {
+                best = Maximum { value, t: at };
+            }
+        }
+        best
     }
 }
 
-fn refine(item: &Extremum) -> Maximum {
-    let (t, v) = item.best;
-    let plain = Maximum {
-        value: v,
-        t,
-        sampling_error: 0.0,
+/// The value at the vertex of the parabola through three samples, when the
+/// middle one is a strict interior maximum of a smooth stretch; else the
+/// middle sample.
+fn vertex(left: Option<Sample>, middle: Sample, right: Option<Sample>) -> f64 {
+    let (Some(l), Some(r), false) = (left, right, middle.kink) else {
+        return middle.v;
     };
-    let (Some((t0, v0)), Some((t2, v2)), false) = (item.before, item.after, item.kink) else {
-        return plain;
-    };
-    // The vertex of the parabola through (t0, v0), (t, v), (t2, v2).
-    let (d0, d2) = (t0 - t, t2 - t);
-    let (s0, s2) = ((v0 - v) / d0, (v2 - v) / d2);
-    let curvature = (s2 - s0) / (d2 - d0);
-    if curvature.is_nan() || curvature >= 0.0 {
-        return plain;
+    let (t0, f0, t1, f1, t2, f2) = (l.t, l.v, middle.t, middle.v, r.t, r.v);
+    if !(t0 < t1 && t1 < t2) {
+        return f1;
     }
-    let slope = s0 - curvature * d0;
-    let offset = (-slope / (2.0 * curvature)).clamp(d0, d2);
-    let vertex = v + slope * offset + curvature * offset * offset;
-    if !(vertex.is_finite() && vertex >= v) {
-        return plain;
+    let d01 = (f1 - f0) / (t1 - t0);
+    let d12 = (f2 - f1) / (t2 - t1);
+    let curvature = (d12 - d01) / (t2 - t0);
+    if curvature.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
+        return f1;
     }
-    Maximum {
-        value: vertex,
-        t: t + offset,
-        sampling_error: vertex - v,
+    let slope = d01 + curvature * (t1 - t0);
+    f1 - slope * slope / (4.0 * curvature)
+}
+
+/// The maximum of `f` on `[lo, hi]`, starting from `mid` with `f(mid) =
+/// f_mid`: Brent's method (parabolic interpolation with golden-section
+/// safeguards) on `−f`, to [`TIME_TOLERANCE`] of the bracket. The sampled
+/// `f_mid` is kept when nothing better is found.
+pub fn brent_max(
+    f: &mut impl FnMut(f64) -> f64,
+    lo: f64,
+    mid: f64,
+    hi: f64,
+    f_mid: f64,
+) -> (f64, f64) {
+    const GOLDEN: f64 = 0.381_966_011_250_105;
+    let (mut a, mut b) = (lo, hi);
+    if b.partial_cmp(&a) != Some(std::cmp::Ordering::Greater) {
+        return (mid, f_mid);
+    }
+    let tol = TIME_TOLERANCE * (b - a);
+    let (mut x, mut w, mut v) = (mid, mid, mid);
+    let (mut fx, mut fw, mut fv) = (-f_mid, -f_mid, -f_mid);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if (x - m).abs() <= 2.0 * tol - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < 2.0 * tol || b - u < 2.0 * tol {
+                    d = if x < m { tol } else { -tol };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = GOLDEN * e;
+        }
+        let u = if d.abs() >= tol {
+            x + d
+        } else {
+            x + tol.copysign(d)
+        };
+        let fu = -f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, -fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_the_maximum_of_a_smooth_bracket() {
+        let mut f = |t: f64| (3.0 * t).sin();
+        let peak = std::f64::consts::PI / 6.0;
+        let (t, v) = brent_max(&mut f, 0.3, 0.45, 0.7, (3.0f64 * 0.45).sin());
+        assert!((t - peak).abs() < 1e-4 * 0.4, "{t}");
+        assert!((v - 1.0).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn a_maximum_at_the_bracket_end_is_approached() {
+        let mut f = |t: f64| t;
+        let (t, v) = brent_max(&mut f, 0.0, 0.5, 1.0, 0.5);
+        assert!(t > 1.0 - 3e-4 && v > 1.0 - 3e-4, "{t} {v}");
     }
 }

@@ -8,7 +8,7 @@ use super::estimate::Estimate;
 use super::peaks::Maximum;
 use super::plan::{CostLimit, Pass, Scheme, round_down};
 use super::record::VehicleSample;
-use super::truncation::Probe;
+use super::truncation::{Probe, ProbeScales};
 use crate::Error;
 use crate::config::{Integration, display_number};
 use std::sync::Arc;
@@ -46,6 +46,8 @@ pub struct CrossingRun {
     /// The largest change of a peak over its scale with more modes
     /// ([`super::truncation`]); 0 where the probe adds none.
     pub truncation: f64,
+    /// Each probed mode's importance, in the order of the deck's probe.
+    pub probe_importance: Vec<f64>,
 }
 
 impl Crossing {
@@ -84,10 +86,10 @@ impl Crossing {
         let truncation = if estimate.holds(max_error) {
             self.truncation(&run, pass, &estimate.scales)?
         } else {
-            0.0
+            (0.0, Vec::new())
         };
         let mut outcome = self.outcome(run, companion, estimate, discretisation);
-        outcome.truncation = truncation;
+        (outcome.truncation, outcome.probe_importance) = truncation;
         if !outcome.estimate.holds(max_error) {
             let tighter = tolerance * (max_error / outcome.estimate.relative).min(0.1);
             return Err(self.inaccurate(
@@ -135,10 +137,10 @@ impl Crossing {
                 let truncation = if holds {
                     self.truncation(&run, self.plan.fixed(step), &estimate.scales)?
                 } else {
-                    0.0
+                    (0.0, Vec::new())
                 };
                 let mut outcome = self.outcome(run, companion, estimate, discretisation);
-                outcome.truncation = truncation;
+                (outcome.truncation, outcome.probe_importance) = truncation;
                 return match next {
                     _ if holds => Ok(outcome),
                     _ if given => Err(self.too_coarse(&outcome, max_error, step)),
@@ -169,21 +171,39 @@ impl Crossing {
             samples: run.samples,
             discretisation,
             truncation: 0.0,
+            probe_importance: Vec::new(),
         }
     }
 
     /// The truncation estimate of the reported pass `run`, integrated by
     /// `pass`, on the peaks' `scales` ([`super::truncation`]).
-    fn truncation(&self, run: &PassPeaks, pass: Pass, scales: &[f64]) -> Result<f64, Error> {
+    fn truncation(
+        &self,
+        run: &PassPeaks,
+        pass: Pass,
+        scales: &[f64],
+    ) -> Result<(f64, Vec<f64>), Error> {
         if self.deck.probe.is_empty() {
-            return Ok(0.0);
+            return Ok((0.0, Vec::new()));
         }
-        let probe = Arc::new(Probe::new(
-            self,
-            &self.deck.probe,
-            &self.probe_damping,
-            &run.history,
-        ));
+        let layout = self.layout();
+        let judged = ProbeScales {
+            points: (0..layout.points)
+                .map(|i| {
+                    let k = layout.point(i);
+                    (scales[k].min(scales[k + 1]), scales[k + 2].min(scales[k + 3]))
+                })
+                .collect(),
+            wheels: self
+                .system
+                .wheels
+                .iter()
+                .map(|w| self.axle_loads[w.axle])
+                .collect(),
+        };
+        let modes = (&self.deck.probe, &self.probe_damping[..]);
+        let probe = Arc::new(Probe::new(self, modes, &run.history, &judged));
+        let importance = probe.importance.clone();
         let mut richer = self.clone();
         richer.system.shift = Some(probe.clone());
         richer.probe = Some(probe);
@@ -206,7 +226,7 @@ impl Crossing {
             .filter(|((a, b), _)| a.value.is_finite() && b.value.is_finite())
             .map(|((a, b), scale)| (a.value - b.value).abs() / scale)
             .fold(0.0, f64::max);
-        Ok(super::truncation::SAFETY * largest)
+        Ok((super::truncation::SAFETY * largest, importance))
     }
 
     /// The user's fixed step is too coarse for `max_error`.

@@ -6,7 +6,7 @@
 
 use super::contact::{Contacts, LOCATION, Restart, locate};
 use super::crossing::Crossing;
-use super::peaks::Maxima;
+use super::peaks::{Maxima, Steps, StoredStep};
 use super::record::{Instant, VehicleRecorder};
 use super::truncation::ForceHistory;
 use super::{CrossingObserver, Span};
@@ -45,6 +45,10 @@ pub(super) struct Sampler {
     on: Vec<bool>,
     flying: Vec<bool>,
     times: Vec<(f64, bool)>,
+    /// A copy of the last step sampled, for the peaks' brackets.
+    pub previous: Option<StoredStep>,
+    /// The wheels off the ground over the step a switch cut short.
+    restart_flying: Option<Vec<bool>>,
 }
 
 /// A sample's kind, for the peaks: at a kink of the responses (no parabola
@@ -82,6 +86,8 @@ impl Sampler {
             on: Vec::with_capacity(wheels),
             flying: vec![false; wheels],
             times: Vec::new(),
+            previous: None,
+            restart_flying: None,
         }
     }
 
@@ -96,6 +102,7 @@ impl Sampler {
     ) -> Flow {
         let h = step.t1 - step.t0;
         let samples = (h / self.spacing).ceil().max(1.0) as usize;
+        maxima.next_step();
         let mut on = std::mem::take(&mut self.on);
         crossing
             .system
@@ -122,6 +129,7 @@ impl Sampler {
                 // At the switch the wheel carries nothing: a lift-off is
                 // where its force reaches zero (or, at a jump of the road,
                 // leaves it at once), a landing where it takes up load.
+                self.restart_flying = Some(self.flying.clone());
                 let lifting = !self.flying[wheel];
                 self.flying[wheel] = true;
                 self.state_at(crossing, step, &on, at);
@@ -148,6 +156,11 @@ impl Sampler {
             self.sample(crossing, step, &on, t, kind, maxima);
             before = t;
         }
+        let flying_over = self.restart_flying.take().unwrap_or_else(|| self.flying.clone());
+        let previous = self
+            .previous
+            .get_or_insert_with(|| StoredStep::new(step.q0.len()));
+        previous.store(step, &on, &flying_over);
         self.on = on;
         self.times = times;
         if self.restart.is_some() {
@@ -203,7 +216,37 @@ impl Sampler {
         if let Some(history) = &mut self.history {
             history.push(t, on, &self.forces);
         }
-        maxima.observe(t, &self.values, kind.kink, kind.restart);
+        let steps = Steps {
+            current: (step, on, &self.flying),
+            previous: self.previous.as_ref(),
+        };
+        maxima.observe(t, &self.values, (kind.kink, kind.restart), &steps);
+    }
+
+    /// Every quantity at `t` inside `stored`, into the scratch; quantity
+    /// `k`'s value.
+    pub fn evaluate(&mut self, crossing: &Crossing, k: usize, t: f64, stored: &StoredStep) -> f64 {
+        let step = stored.step();
+        step.interpolate(t, &mut self.q, &mut self.v);
+        let span = Span {
+            on: &stored.on,
+            flying: &stored.flying,
+            mid: 0.5 * (step.t0 + step.t1),
+        };
+        let forces = Some(&mut self.forces[..]);
+        crossing
+            .system
+            .accel_and_forces_with(&span, t, &self.q, &self.v, &mut self.acc, forces);
+        crossing.quantities(
+            &stored.on,
+            t,
+            &self.v,
+            &self.acc,
+            &self.forces,
+            &mut self.positions,
+            &mut self.values,
+        );
+        self.values[k]
     }
 
     /// The earliest switch in `(lo, hi]`, `(time, wheel)`, from the state

@@ -377,6 +377,9 @@ impl MultiAxleSystem {
     /// `out = −M_row · x` for each row of a row-major `n × n` matrix.
     fn subtract_product(matrix: &[f64], x: &[f64], out: &mut [f64]) {
         let n = x.len();
+        if n == 0 {
+            return;
+        }
         for (row, o) in matrix.chunks_exact(n).zip(out.iter_mut()) {
             *o -= dot(row, x);
         }

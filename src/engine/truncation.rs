@@ -91,8 +91,23 @@ pub struct Probe {
     /// `[sample][point]`: `(ΔW, ΔM)`, the added modes' own inertia at the
     /// points.
     pub direct: Vec<(f64, f64)>,
+    /// Per added mode, the largest share of a scale it moves on its own:
+    /// its inertia at a point over that point's scale, or the force its
+    /// deck motion puts through a wheel's spring and damper over the
+    /// axle's static load. For choosing modes, not an estimate.
+    pub importance: Vec<f64>,
     wheels: usize,
     points: usize,
+}
+
+/// What the probe judges one mode's importance against: each point's
+/// deflection and moment scales, and each wheel's axle load.
+#[derive(Debug, Clone)]
+pub struct ProbeScales {
+    /// `[point]`: `(W, M)`.
+    pub points: Vec<(f64, f64)>,
+    /// `[wheel]`: its axle's static load.
+    pub wheels: Vec<f64>,
 }
 
 impl Probe {
@@ -100,9 +115,9 @@ impl Probe {
     /// on `crossing`'s wheels.
     pub fn new(
         crossing: &Crossing,
-        modes: &LaneModes,
-        zeta: &[f64],
+        (modes, zeta): (&LaneModes, &[f64]),
         history: &ForceHistory,
+        scales: &ProbeScales,
     ) -> Self {
         let system = &crossing.system;
         let wheels = system.wheels.len();
@@ -112,6 +127,7 @@ impl Probe {
             t: history.t.clone(),
             shift: vec![(0.0, 0.0); samples * wheels],
             direct: vec![(0.0, 0.0); samples * points],
+            importance: vec![0.0; modes.len()],
             wheels,
             points,
         };
@@ -144,14 +160,17 @@ impl Probe {
                         step = Some(propagator);
                     }
                 }
-                probe.accumulate(crossing, (modes, j, h), (&trig, s), state, forcing[s] / p2);
+                let share = probe.accumulate(crossing, (modes, j, h), (&trig, s), state, forcing[s] / p2, scales);
+                probe.importance[j] = probe.importance[j].max(share);
             }
         }
         probe
     }
 
     /// Adds mode `j`'s state `(Φ, Φ')` at sample `s`, less its quasi-static
-    /// part `g/p²` at the points, to the shifts and direct parts.
+    /// part `g/p²` at the points, to the shifts and direct parts; returns
+    /// its largest share of a scale there.
+    #[allow(clippy::too_many_arguments)]
     fn accumulate(
         &mut self,
         crossing: &Crossing,
@@ -159,22 +178,33 @@ impl Probe {
         (trig, s): (&WheelTrig, usize),
         (phi, rate): (f64, f64),
         quasi_static: f64,
-    ) {
+        scales: &ProbeScales,
+    ) -> f64 {
         let system = &crossing.system;
         let k = modes.wavenumber[j];
-        for w in 0..self.wheels {
+        let mut share: f64 = 0.0;
+        for (w, wheel) in system.wheels.iter().enumerate() {
             let (sin, cos) = trig.at(s, w, h);
             let y = modes.shape[crossing.lane_of_wheel[w]][j];
+            let (d, d_rate) = (y * sin * phi, y * (sin * rate + system.speed * k * cos * phi));
             let entry = &mut self.shift[s * self.wheels + w];
-            entry.0 += y * sin * phi;
-            entry.1 += y * (sin * rate + system.speed * k * cos * phi);
+            entry.0 += d;
+            entry.1 += d_rate;
+            let force = wheel.stiffness * d + wheel.damping * d_rate;
+            share = share.max(force.abs() / scales.wheels[w]);
         }
         let dynamic = phi - quasi_static;
         for i in 0..self.points {
+            let (dw, dm) = (
+                dynamic * modes.deflection_shape[i][j],
+                dynamic * modes.moment_shape[i][j],
+            );
             let entry = &mut self.direct[s * self.points + i];
-            entry.0 += dynamic * modes.deflection_shape[i][j];
-            entry.1 += dynamic * modes.moment_shape[i][j];
+            entry.0 += dw;
+            entry.1 += dm;
+            share = share.max(dw.abs() / scales.points[i].0).max(dm.abs() / scales.points[i].1);
         }
+        share
     }
 
     /// `(d_w, d_w')` of wheel `w` at `t`, linear between samples.
