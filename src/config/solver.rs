@@ -6,6 +6,10 @@ use super::{
     MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number, out_of_range,
 };
 
+/// The smallest `solver.max_error`: ten times the finest relative error an
+/// estimate claims ([`crate::engine::estimate::RESOLUTION`]).
+pub const SMALLEST_MAX_ERROR: f64 = 1e-7;
+
 /// `[solver]`, every key range-checked.
 pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigError> {
     let modes_given = solver.m.is_some() || solver.n.is_some();
@@ -87,11 +91,12 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
         }
     };
     let max_error = solver.max_error.unwrap_or(DEFAULT_MAX_ERROR);
-    if !(max_error.is_finite() && max_error > 0.0 && max_error <= 1.0) {
+    if !(max_error.is_finite() && (SMALLEST_MAX_ERROR..=1.0).contains(&max_error)) {
         return Err(out_of_range(
             "solver.max_error",
             display_number(max_error),
-            "must be a relative error in (0, 1]",
+            "must be a relative error in [1e-7, 1] (an estimate claims nothing below 1e-8 of \
+             its scale)",
         ));
     }
     let contact = match solver.contact.as_deref() {

@@ -116,33 +116,58 @@ impl Surface {
     }
 
     /// [`Self::at`] on a stretch of the path that holds `x_mid` and no
-    /// jump of the road: a feature that jumps (a step or a joint seen
-    /// without an envelope) is constant there, so it is read at `x_mid`,
-    /// and `x` at the stretch's end sees the road's one-sided limit.
+    /// kink or jump of the road inside it: at the stretch's ends `x` sees
+    /// the road's one-sided limits from inside the stretch. A feature that
+    /// jumps (a step or a joint seen without an envelope) is constant
+    /// there, so it is read at `x_mid`; a slope that jumps (a ramp's end, a
+    /// measured profile's sample) is read a nanometre inside, so that a
+    /// stretch's end taken a rounding error past the kink still sees its
+    /// own side.
     pub fn at_within(&self, side: Side, x: f64, x_mid: f64) -> (f64, f64) {
+        let inside = nudged(x, x_mid);
+        let base = self.base(side, inside);
         if self.features.iter().all(|f| !f.jumps(self.envelope)) {
-            return self.at(side, x);
+            return self.features.iter().fold(base, |(z, s), f| {
+                (
+                    z + f.enveloped(inside, self.envelope),
+                    s + f.enveloped_slope(inside, self.envelope),
+                )
+            });
         }
-        let base = self.base(side, x);
         self.features.iter().fold(base, |(z, s), f| {
             if f.jumps(self.envelope) {
                 (z + f.at(x_mid), s)
             } else {
                 (
-                    z + f.enveloped(x, self.envelope),
-                    s + f.enveloped_slope(x, self.envelope),
+                    z + f.enveloped(inside, self.envelope),
+                    s + f.enveloped_slope(inside, self.envelope),
                 )
             }
         })
     }
 
-    /// Where the features' enveloped elevations have kinks, ascending.
+    /// Where the road as the tyre sees it has kinks, ascending: the
+    /// features' ends, and a measured track's samples (its elevation is
+    /// linear between them), each shifted by half the envelope either way
+    /// when there is one. A generated track is a smooth spline: none.
     pub fn kinks(&self) -> Vec<f64> {
+        let half = 0.5 * self.envelope;
         let mut all: Vec<f64> = self
             .features
             .iter()
             .flat_map(|f| f.kinks(self.envelope))
             .collect();
+        for track in [&self.left, &self.right] {
+            if let Track::Measured(samples) = track {
+                for &x in samples.positions() {
+                    if half == 0.0 {
+                        all.push(x);
+                    } else {
+                        all.extend([x - half, x + half]);
+                    }
+                }
+            }
+        }
         all.sort_by(f64::total_cmp);
         all.dedup();
         all
@@ -161,5 +186,21 @@ impl Surface {
         ranges
             .into_iter()
             .reduce(|a, b| (a.0.max(b.0), a.1.min(b.1)))
+    }
+}
+
+/// `x` moved a nanometre (at most half the way) towards `x_mid`: inside the
+/// stretch that holds `x_mid`. The elevation moves by the slope times a
+/// nanometre; a slope that jumps at `x` is read from `x_mid`'s side.
+fn nudged(x: f64, x_mid: f64) -> f64 {
+    const NANOMETRE: f64 = 1e-9;
+    let room = 0.5 * (x_mid - x).abs();
+    let shift = NANOMETRE.min(room);
+    if x_mid > x {
+        x + shift
+    } else if x_mid < x {
+        x - shift
+    } else {
+        x
     }
 }
