@@ -286,10 +286,10 @@ fn bless_keeps_end_of_line_comments_and_every_other_byte() {
     assert!(blessed.ends_with("\n# trailing comment\n"), "{blessed}");
     let rewritten = [
         ("contact_lost = ", "true", " # wrong on purpose"),
-        ("max   =   ", "2.41093620490", "     # drifted"),
+        ("max   =   ", "2.410936204", "     # drifted"),
         (
             "afm_max = ",
-            "1.13850212455",
+            "1.138502124",
             " # quoted by the paper: 1.1385",
         ),
     ];

@@ -171,7 +171,8 @@ fn contact_loss_is_warned_once_and_reported() {
             .arg("--json"),
     );
     let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    let lost = "contact force becomes negative";
+    assert_eq!(err.matches(lost).count(), 1, "{err}");
     let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["contact_lost"], true);
     let x = summary["x_at_contact_lost"].as_f64().unwrap();

@@ -21,8 +21,6 @@ fn statistics_match_pythons_on_the_same_rows() {
         "solver.contact=\"unilateral\"",
         "--set",
         "vehicle.start=-10",
-        "--set",
-        "solver.step=0.05",
         "--grid",
         "vehicle.speed=15,20",
         "--grid",

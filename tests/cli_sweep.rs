@@ -40,7 +40,7 @@ fn rows_equal_single_runs() {
     assert_eq!(
         lines.next(),
         Some(
-            "load.speed_parameter,load.lane,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,axle_force_max,contact_lost,x_at_contact_lost,flights,deflection_max,deflection_min,moment_max,moment_min,static_deflection,static_moment,error_estimate,status,error"
+            "load.speed_parameter,load.lane,y,afd_max,afm_max,x_at_afd_max,x_at_afm_max,r_max,r_min,axle_force_max,contact_lost,x_at_contact_lost,flights,deflection_max,deflection_min,moment_max,moment_min,static_deflection,static_moment,error_estimate,truncation_estimate,step_s,refinements,status,error"
         )
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
@@ -80,10 +80,11 @@ fn output_is_identical_for_any_jobs() {
             scratch(&format!("j{jobs}.json")),
             scratch(&format!("j{jobs}.mcap")),
         );
-        // α = 0.06 on the plate estimates its error above 1e-3: the study
-        // goes on, marks it, and ends with exit 3.
+        // A user's step of 0.3 is refused as unstable: the study goes on,
+        // marks those cases, and ends with exit 3.
         let out = bridgedyn()
             .args(["sweep", "configs/paper/fig11.toml"])
+            .args(["--grid", "solver.step=0.1,0.3"])
             .args(["--grid", "load.speed_parameter=0.06:0.2:0.01"])
             .args(["--grid", "bridge.model=plate,beam", "--jobs", jobs])
             .args(["--json", json.to_str().unwrap()])
@@ -126,12 +127,7 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
     );
     let out = bridgedyn()
         .args(["sweep", "configs/paper/fig11.toml"])
-        .args([
-            "--grid",
-            "load.speed_parameter=0.06,0.174",
-            "--grid",
-            "load.lane=0.45,0.5",
-        ])
+        .args(["--grid", "load.lane=0.45,0.5", "--grid", "solver.step=0.1,0.3"])
         .args([
             "--json",
             json.to_str().unwrap(),
@@ -145,7 +141,7 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
     assert_eq!(out.status.code(), Some(3), "{stderr}");
     assert!(
         stderr.contains("3 of 4 cases failed")
-            && stderr.contains("case load.speed_parameter=0.06, load.lane=0.45"),
+            && stderr.contains("case load.lane=0.45, solver.step=0.3"),
         "{stderr}"
     );
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -159,9 +155,9 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
         let single = bridgedyn()
             .args(["run", "configs/paper/fig11.toml", "--json"])
             .arg("--set")
-            .arg(format!("load.speed_parameter={}", row[0]))
+            .arg(format!("load.lane={}", row[0]))
             .arg("--set")
-            .arg(format!("load.lane={}", row[1]))
+            .arg(format!("solver.step={}", row[1]))
             .output()
             .unwrap();
         if row[column("status")] == "ok" {
@@ -182,7 +178,7 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
             assert_eq!(row[column("status")], "error");
             assert_eq!(
                 single.status.code(),
-                out.status.code().filter(|_| row[1] == "0.45").or(Some(2))
+                out.status.code().filter(|_| row[0] == "0.45").or(Some(2))
             );
             let stderr = String::from_utf8_lossy(&single.stderr);
             let message = stderr.lines().last().unwrap().trim_start_matches("error: ");
@@ -201,7 +197,7 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
         .iter()
         .map(|c| c["status"].as_str().unwrap())
         .collect();
-    assert_eq!(statuses, ["error", "error", "ok", "error"]);
+    assert_eq!(statuses, ["ok", "error", "error", "error"]);
     let validated = common::python()
         .arg(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py"))
         .arg(&mcap)
@@ -314,10 +310,12 @@ fn list_values_are_not_split() {
         &["--grid", "output.points=[0.0, 0.45],[0.2]"],
         &scratch("lists.csv"),
     );
+    // y is the first result column: count from the end, past the quoted list.
+    let from_end = bridgedyn::output::csv::RESULT_COLUMNS.len() - 1;
     let ys: Vec<&str> = csv
         .lines()
         .skip(1)
-        .map(|l| l.rsplit(',').nth(19).unwrap())
+        .map(|l| l.rsplit(',').nth(from_end).unwrap())
         .collect();
     assert_eq!(ys, ["0", "0.45", "0.2"]);
 }

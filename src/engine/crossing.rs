@@ -319,9 +319,15 @@ impl Crossing {
             current: (&step, &last.on, &last.flying),
             previous: None,
         };
-        let maxima = maxima.finish(&steps, &mut |k, t, stored| {
+        let (maxima, peaks) = maxima.finish(&steps, &mut |k, t, stored| {
             sampler.evaluate(self, k, t, stored)
         });
+        if sampler.recorder.is_some() {
+            for (t, stored) in &peaks {
+                sampler.evaluate(self, 0, *t, stored);
+                sampler.record_peak(self, *t, stored);
+            }
+        }
         Ok(PassPeaks {
             maxima,
             steps: end.accepted,

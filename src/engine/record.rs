@@ -108,6 +108,7 @@ pub(super) struct Instant<'a> {
 pub struct VehicleRecorder {
     thinning: Thinning,
     samples: Vec<VehicleSample>,
+    peaks: Vec<VehicleSample>,
 }
 
 impl VehicleRecorder {
@@ -116,6 +117,7 @@ impl VehicleRecorder {
         Self {
             thinning: Thinning::new(t_end, max_samples),
             samples: Vec::new(),
+            peaks: Vec::new(),
         }
     }
 
@@ -138,9 +140,36 @@ impl VehicleRecorder {
         }
     }
 
-    /// The samples, in time order.
+    /// Adds `now`, a peak's instant, whatever the thinning: the recorded
+    /// histories then reach every reported peak.
+    pub(super) fn add_peak(&mut self, crossing: &Crossing, now: &Instant<'_>) {
+        self.peaks.push(sample(crossing, now));
+    }
+
+    /// The samples and the peaks', in time order, one per nanosecond (MCAP
+    /// log times increase strictly).
+    /// A peak is kept over a step's sample in the same nanosecond.
     pub fn finish(self) -> Vec<VehicleSample> {
-        self.samples
+        let nanosecond = |t: f64| (t * 1e9).round();
+        let mut all: Vec<(bool, VehicleSample)> = self
+            .samples
+            .into_iter()
+            .map(|s| (false, s))
+            .chain(self.peaks.into_iter().map(|s| (true, s)))
+            .collect();
+        all.sort_by(|a, b| a.1.t.total_cmp(&b.1.t));
+        let mut out: Vec<(bool, VehicleSample)> = Vec::with_capacity(all.len());
+        for (peak, sample) in all {
+            match out.last_mut() {
+                Some(last) if nanosecond(last.1.t) == nanosecond(sample.t) => {
+                    if peak && !last.0 {
+                        *last = (peak, sample);
+                    }
+                }
+                _ => out.push((peak, sample)),
+            }
+        }
+        out.into_iter().map(|(_, s)| s).collect()
     }
 }
 

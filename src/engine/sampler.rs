@@ -344,6 +344,27 @@ impl Sampler {
         });
     }
 
+    /// Records the peak at `t` inside `stored`, whose state and quantities
+    /// [`Self::evaluate`] has just left in the scratch.
+    pub fn record_peak(&mut self, crossing: &Crossing, t: f64, stored: &StoredStep) {
+        let Some(recorder) = &mut self.recorder else {
+            return;
+        };
+        let gaps = vec![0.0; stored.flying.len()];
+        let now = Instant {
+            t,
+            q: &self.q,
+            v: &self.v,
+            acc: &self.acc,
+            forces: &self.forces,
+            positions: &self.positions,
+            values: &self.values,
+            gaps: &gaps,
+            flying: &stored.flying,
+        };
+        recorder.add_peak(crossing, &now);
+    }
+
     /// Offers the instant `t` just computed to the recorder, if any: the
     /// step's end, its start if nothing is recorded yet, or a switch.
     fn record(&mut self, crossing: &Crossing, step: &Step<'_>, t: f64) {
