@@ -79,30 +79,43 @@ fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
         "{bridge}\n[vehicle]\nspeed_parameter = 0.174\nlane = 0.45\npatch = 0.025\n\
          [[vehicle.body]]\nmass = {mass:?}\ncentre = 0.0\n\
          [[vehicle.axle]]\nposition = 0.0\nsuspension_stiffness = {stiffness:?}\n\
-         [output]\npoints = [-0.45, 0.0, 0.45]\n[solver]\nm = [1]\nn = 5\nstep = 0.1\n"
+         [output]\npoints = [-0.45, 0.0, 0.45]\n[solver]\nm = [1]\nn = 5\n"
     );
     let config = write("fig11-as-vehicle.toml", &text);
     let as_vehicle = json_doc("run", &[config.to_str().unwrap()]);
     let as_load = json_doc("run", &[FIG11]);
-    for key in ["interaction_force", "points", "error_estimate"] {
-        assert_same_numbers(&as_vehicle[key], &as_load[key], 1e-12, key);
+    // p11 from the modes' JSON (shortest round-trip digits) and from the
+    // solver agree to rounding, so the numbers to 1e-12 and their estimates,
+    // differences of nearly equal runs, to 1e-9.
+    for key in ["interaction_force", "points"] {
+        assert_same_numbers(&peaks_only(&as_vehicle[key]), &peaks_only(&as_load[key]), 1e-12, key);
+        assert_same_numbers(&as_vehicle[key], &as_load[key], 1e-9, key);
+    }
+    assert_same_numbers(&as_vehicle["error_estimate"], &as_load["error_estimate"], 1e-9, "error");
+}
+
+/// The same fields with every `*_error` and `x_at_*` left out: the peaks'
+/// values, which Brent's method finds far closer than their places.
+fn peaks_only(v: &Value) -> Value {
+    match v {
+        Value::Object(map) => Value::Object(
+            map.iter()
+                .filter(|(k, _)| !k.ends_with("_error") && !k.starts_with("x_at"))
+                .map(|(k, v)| (k.clone(), peaks_only(v)))
+                .collect(),
+        ),
+        Value::Array(items) => Value::Array(items.iter().map(peaks_only).collect()),
+        other => other.clone(),
     }
 }
 
-/// The paper's sprung mass as a `[vehicle]` on a damped bridge runs the
-/// multi-axle crossing, and damping lowers the peak deflection.
+/// The paper's sprung mass on a damped bridge: damping lowers the peak
+/// deflection.
 #[test]
-fn a_damped_bridge_takes_the_multi_axle_crossing() {
+fn a_damped_bridge_lowers_the_peak_deflection() {
     let undamped = json_doc("run", &[VBI2D_SMOOTH]);
     let damped = json_doc("run", &[VBI2D_SMOOTH, "--set", "bridge.damping=0.05"]);
-    assert!(
-        damped["axles"].is_array() && damped["steps"].is_array(),
-        "{damped}"
-    );
-    let deflection = |s: &Value| {
-        let max = &s["points"][0]["deflection_max"];
-        max.as_f64().unwrap_or_else(|| number(&max["value"]))
-    };
+    let deflection = |s: &Value| number(&s["points"][0]["deflection_max"]);
     assert!(
         deflection(&damped) < deflection(&undamped),
         "{} against {}",
@@ -255,10 +268,6 @@ fn bad_vehicles_are_refused_by_key() {
         &["vehicle.start = 50", "before the end of the span"],
     );
     refused(
-        &["run", FIG11, "--set", "bridge.damping=0.02"],
-        &["bridge.damping = 0.02", "undamped"],
-    );
-    refused(
         &["run", FIG11, "--set", "bridge.damping=1"],
         &["bridge.damping = 1", "[0, 1)"],
     );
@@ -408,7 +417,7 @@ fn a_multi_axle_mcap_shows_rest_before_the_deck_and_symmetry_on_the_centre() {
             before += 1;
             assert!(w.iter().all(|&w| w == 0.0), "{w:?} before the deck");
         }
-        let scale = number(&written["points"][1]["static_deflection"]["value"]).abs();
+        let scale = number(&written["points"][1]["static_deflection"]).abs();
         assert!((w[0] - w[2]).abs() <= 1e-9 * scale, "t {}: {w:?}", v["t"]);
     }
     assert!(before >= 10, "{before} samples before the deck");
@@ -505,12 +514,12 @@ fn a_multi_axle_sweep_is_its_single_runs() {
         assert_eq!(parse("afd_max"), number(&point["afd_max"]), "{row:?}");
         assert_eq!(
             parse("deflection_max"),
-            number(&point["deflection_max"]["value"]),
+            number(&point["deflection_max"]),
             "{row:?}"
         );
         assert_eq!(
             parse("r_max"),
-            number(&single["interaction_force"][0]["value"]),
+            number(&single["interaction_force"]["max"]),
             "{row:?}"
         );
         let axles = single["axles"].as_array().unwrap();

@@ -107,15 +107,15 @@ fn a_mass_dropping_off_a_step_falls_and_bounces_as_in_closed_form() {
     let seconds = |dx: f64| dx * 25.0 / SPEED;
     // The largest compression, on the approach: the total force over the
     // weight is the compression over δ. No force is ever below zero.
-    let [largest, smallest] = [0, 1].map(|k| &summary["interaction_force"][k]);
-    let compression = delta * number(&largest["value"]);
+    let force = &summary["interaction_force"];
+    let compression = delta * number(&force["max"]);
     eprintln!(
         "largest compression {compression:.15} m against {:.15} m",
         delta + amplitude
     );
-    assert!(number(&largest["x"]) < 0.0);
+    assert!(number(&force["x_at_max"]) < 0.0);
     assert!((compression - (delta + amplitude)).abs() <= 1e-9 * (delta + amplitude));
-    assert!(number(&smallest["value"]) >= 0.0, "{smallest}");
+    assert!(number(&force["min"]) >= 0.0, "{force}");
     assert!(flights.len() >= 3, "{flights:?}");
     let (start, end, _, _) = flights[0];
     assert!(
@@ -307,6 +307,30 @@ fn fig11_flies_where_the_linear_force_crosses_zero_and_not_before() {
     );
 }
 
+/// The paper's `[load]` itself under unilateral contact (it runs through the
+/// same engine as a `[vehicle]`): Fig. 11 flies once, from where its linear
+/// force crosses zero, x/a = 0.9799, and the flight is the `[vehicle]`
+/// form's to within both estimates.
+#[test]
+fn fig11_as_a_load_flies_from_x_0_9799() {
+    let linear = json_doc("run", &[FIG11]);
+    let x_lost = number(&linear["x_at_contact_lost"]);
+    let unilateral = json_doc("run", &[FIG11, "--set", "solver.contact=\"unilateral\""]);
+    let as_load = flights(&unilateral);
+    assert_eq!(as_load.len(), 1, "{as_load:?}");
+    let (start, end, gap, error) = as_load[0];
+    assert_eq!(format!("{start:.4}"), "0.9799");
+    assert!((start - x_lost).abs() <= 1e-9, "{start} against {x_lost}");
+    assert!(end.is_none() && gap > 0.0);
+    let (vehicle_start, _, _, vehicle_error) = flights(&json_doc("run", &[FIG11_VEHICLE]))[0];
+    assert!(
+        (start - vehicle_start).abs() <= error + vehicle_error + 1e-12,
+        "{start} against {vehicle_start}"
+    );
+    assert_eq!(unilateral["contact"], "unilateral");
+    assert!(number(&unilateral["interaction_force"]["min"]) >= 0.0);
+}
+
 /// The flights of a run with every field, for the grazing cases.
 fn run_flights(set: &[String]) -> (Vec<(Flight, f64)>, usize) {
     let scenario = config::load(Path::new(SPRUNG), set).unwrap();
@@ -398,14 +422,13 @@ fn without_flight_unilateral_contact_is_linear_contact() {
     }
 }
 
-/// Refusals name the key and what it takes: a value that is neither
-/// contact model, and unilateral contact for the paper's `[load]`, which
-/// points to the `[vehicle]` that does it.
+/// A refusal names the key and what it takes: a value that is neither
+/// contact model.
 #[test]
 fn contact_settings_that_cannot_run_are_refused_by_name() {
     for (config, value, expected) in [
         (FIG11_VEHICLE, "\"sticky\"", "must be \"linear\""),
-        (FIG11, "\"unilateral\"", "fig11-unilateral.toml"),
+        (FIG11, "\"sticky\"", "must be \"linear\""),
     ] {
         let out = common::bridgedyn()
             .args(["run", config, "--set", &format!("solver.contact={value}")])

@@ -37,7 +37,8 @@ pub const NEGLIGIBLE_STATIC: f64 = 1e-3;
 /// of the largest product are rounding, not a nodal line under the patch.
 const RECIPROCITY_ROUNDING: f64 = 1e-9;
 /// The most memory one run may hold, in bytes: its recorded samples, two
-/// passes' worth.
+/// passes' worth ([`super::record::VehicleRecorder`] stops a pass beyond
+/// half of it).
 pub const MAX_RUN_MEMORY: usize = 1 << 30;
 /// A point's error scale is at least this share of the largest static
 /// extreme of its kind over the points (`docs/model.md` §8).
@@ -238,32 +239,6 @@ impl Crossing {
         self.largest_statics = (largest(&|r| r.0.value), largest(&|r| r.1.value));
     }
 
-    /// Refuses a run whose recorded samples, `record` per pass, would hold
-    /// more than [`MAX_RUN_MEMORY`].
-    pub fn check_memory(&self, record: Option<usize>) -> Result<(), Error> {
-        let Some(samples) = record else {
-            return Ok(());
-        };
-        let coordinates = self.system.modes() + 3 * self.system.vehicle_dofs;
-        let per_sample = std::mem::size_of::<VehicleSample>()
-            + 8 * coordinates
-            + self.system.wheels.len() * std::mem::size_of::<super::record::WheelSample>()
-            + self.deck.points.len() * std::mem::size_of::<super::record::PointValues>();
-        let bytes = 2 * samples.saturating_mul(per_sample);
-        if bytes <= MAX_RUN_MEMORY {
-            return Ok(());
-        }
-        Err(Error::Usage(format!(
-            "output.max_samples = {samples}: the run would hold about {} MB of samples ({} \
-             output points, {} modes, {} wheels); at most {} MB: lower output.max_samples",
-            bytes >> 20,
-            self.deck.points.len(),
-            self.system.modes(),
-            self.system.wheels.len(),
-            MAX_RUN_MEMORY >> 20
-        )))
-    }
-
     /// The wheels' static lines.
     pub fn lines(&self) -> WheelLines<'_> {
         WheelLines {
@@ -319,6 +294,19 @@ impl Crossing {
             current: (&step, &last.on, &last.flying),
             previous: None,
         };
+        if let Some(recorder) = &sampler.recorder
+            && recorder.overflowed()
+        {
+            return Err(Error::Usage(format!(
+                "output.max_samples = {}: the run would hold more than {} MB of samples ({} \
+                 output points, {} modes, {} wheels): lower output.max_samples",
+                record.unwrap_or(0),
+                MAX_RUN_MEMORY >> 20,
+                self.deck.points.len(),
+                self.system.modes(),
+                self.system.wheels.len(),
+            )));
+        }
         let (maxima, peaks) = maxima.finish(&steps, &mut |k, t, stored| {
             sampler.evaluate(self, k, t, stored)
         });

@@ -109,6 +109,9 @@ pub struct VehicleRecorder {
     thinning: Thinning,
     samples: Vec<VehicleSample>,
     peaks: Vec<VehicleSample>,
+    /// Bytes held so far, and whether recording stopped at the limit.
+    bytes: usize,
+    overflowed: bool,
 }
 
 impl VehicleRecorder {
@@ -118,6 +121,8 @@ impl VehicleRecorder {
             thinning: Thinning::new(t_end, max_samples),
             samples: Vec::new(),
             peaks: Vec::new(),
+            bytes: 0,
+            overflowed: false,
         }
     }
 
@@ -135,9 +140,23 @@ impl VehicleRecorder {
         {
             return;
         }
-        if self.thinning.admits(now.t) {
-            self.samples.push(sample(crossing, now));
+        if self.overflowed || !self.thinning.admits(now.t) {
+            return;
         }
+        let sample = sample(crossing, now);
+        self.bytes += bytes(&sample);
+        if self.bytes > super::crossing::MAX_RUN_MEMORY / 2 {
+            self.overflowed = true;
+            self.samples.clear();
+            return;
+        }
+        self.samples.push(sample);
+    }
+
+    /// Whether recording stopped at half of
+    /// [`super::crossing::MAX_RUN_MEMORY`].
+    pub fn overflowed(&self) -> bool {
+        self.overflowed
     }
 
     /// Adds `now`, a peak's instant, whatever the thinning: the recorded
@@ -171,6 +190,14 @@ impl VehicleRecorder {
         }
         out.into_iter().map(|(_, s)| s).collect()
     }
+}
+
+/// The heap and inline bytes of one sample.
+fn bytes(s: &VehicleSample) -> usize {
+    std::mem::size_of::<VehicleSample>()
+        + 8 * (s.dofs.len() + s.dof_velocities.len() + s.dof_accelerations.len() + s.phi.len())
+        + s.wheels.len() * std::mem::size_of::<WheelSample>()
+        + s.points.len() * std::mem::size_of::<PointValues>()
 }
 
 fn sample(crossing: &Crossing, now: &Instant<'_>) -> VehicleSample {

@@ -54,7 +54,6 @@ impl Crossing {
     /// Runs the crossing, recording at most `record` samples of it, held to
     /// `max_error` ([module docs](self)).
     pub fn run(&self, record: Option<usize>, max_error: f64) -> Result<CrossingRun, Error> {
-        self.check_memory(record)?;
         match self.plan.integration {
             Integration::Adaptive { tolerance } => self.run_adaptive(tolerance, record, max_error),
             Integration::Fixed { .. } | Integration::Auto => self.run_fixed(record, max_error),
@@ -321,8 +320,9 @@ impl Crossing {
     fn refused(&self, key: &str, value: String, limit: CostLimit) -> Error {
         Error::Usage(format!(
             "{key} = {value}: the crossing ({} s from vehicle.start = {} at speed {}) and its \
-             error estimate would take {limit}: raise the speed, start closer to the bridge, \
-             retain fewer modes (solver.n, solver.m), or raise solver.step",
+             error estimate would take {limit}: raise vehicle.speed (load.speed_parameter for \
+             a [load]), start closer to the bridge (vehicle.start), retain fewer modes \
+             (solver.n, solver.m), or raise solver.step",
             display_number(self.plan.end_time),
             display_number(self.system.start),
             display_number(self.system.speed),
