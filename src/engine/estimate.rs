@@ -13,7 +13,8 @@
 //! maximum by the parabola through its best sample and the two either side,
 //! within `O(Δt³)`, so the run's sampling error is about eight times the
 //! companion's. To it are added the static lines' error bounds; an
-//! estimate is never below [`RESOLUTION`] of its scale.
+//! estimate is never below [`RESOLUTION`] of its scale, nor below an
+//! adaptive pair's tolerance of it.
 //!
 //! **The scale.** A force (the total over the weight, an axle's over its
 //! static load) is judged against `max(|value|, 1)`: the static load. A
@@ -60,8 +61,12 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// The estimate of `run` against its `companion`.
-    pub fn new(crossing: &Crossing, run: &PassPeaks, companion: &PassPeaks) -> Self {
+    /// The estimate of `run` against its `companion`, never below `floor`
+    /// of a scale (at least [`RESOLUTION`]; an adaptive pair's tolerance,
+    /// below which its global error no longer falls steadily with the
+    /// tolerance, so that a companion's difference is no measure of it).
+    pub fn new(crossing: &Crossing, run: &PassPeaks, companion: &PassPeaks, floor: f64) -> Self {
+        let floor = floor.max(RESOLUTION);
         let scales = scales(crossing, &run.maxima);
         let statics = statics_errors(crossing, &run.maxima);
         let errors: Vec<f64> = (0..scales.len())
@@ -73,7 +78,7 @@ impl Estimate {
                     return 0.0;
                 }
                 if difference.is_finite() {
-                    (SAFETY * difference).max(RESOLUTION * scales[k]) + statics[k]
+                    (SAFETY * difference).max(floor * scales[k]) + statics[k]
                 } else {
                     f64::INFINITY
                 }

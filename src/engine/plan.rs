@@ -316,7 +316,26 @@ pub fn coupled_frequency(system: &MultiAxleSystem) -> f64 {
         .iter()
         .map(|l| l.norm())
         .fold(0.0, f64::max);
-    largest.sqrt()
+    largest.sqrt().max(damping_rate(system))
+}
+
+/// The fastest decay rate a damper gives: `2 ζ_j p_j` of the bridge's modes,
+/// and the largest eigenvalue modulus of the vehicle's `M⁻¹ C`. An
+/// overdamped mode (Rayleigh damping of a high mode, `ζ > 1`) decays at
+/// about `2ζp`, which bounds an explicit step as a frequency does.
+fn damping_rate(system: &MultiAxleSystem) -> f64 {
+    let bridge = system.two_zeta_p.iter().copied().fold(0.0, f64::max);
+    let nv = system.vehicle_dofs;
+    if nv == 0 {
+        return bridge;
+    }
+    let (m_inv, _) = system.vehicle_matrices();
+    let vehicle = (m_inv * system.vehicle_damping())
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    bridge.max(vehicle)
 }
 
 /// `x` rounded down to two significant figures, for advice.

@@ -81,7 +81,7 @@ impl Crossing {
             tolerance: Some(tolerance),
             refinements: 0,
         };
-        let estimate = Estimate::new(self, &run, &companion);
+        let estimate = Estimate::new(self, &run, &companion, tolerance);
         let truncation = if estimate.holds(max_error) {
             self.truncation(&run, pass, &estimate.scales)?
         } else {
@@ -122,7 +122,7 @@ impl Crossing {
         let mut companion = self.pass(self.plan.fixed(0.5 * step), record)?;
         let mut refinements = 0;
         loop {
-            let estimate = Estimate::new(self, &run, &companion);
+            let estimate = Estimate::new(self, &run, &companion, 0.0);
             let holds = estimate.holds(max_error);
             let next = self.plan.cost_of(0.5 * step);
             if holds || given || next.is_err() {

@@ -214,6 +214,12 @@ impl MultiAxleSystem {
         )
     }
 
+    /// The vehicle's `C` on a rigid road (its contacts' dampers included).
+    pub fn vehicle_damping(&self) -> nalgebra::DMatrix<f64> {
+        let n = self.vehicle_dofs;
+        nalgebra::DMatrix::from_row_slice(n, n, &self.damping)
+    }
+
     /// Whether any damper acts: the bridge's, a suspension's or a tyre's.
     /// Undamped, the accelerations do not read the velocities, and the
     /// adaptive RKN6(4) pair applies.
