@@ -73,10 +73,10 @@ fn agrees(got: &Value, reference: &Value) {
     }
 }
 
-/// The step advised in a refusal: `e.g. to X`.
+/// The step advised in a refusal: `--set solver.step=X`.
 fn advised_step(stderr: &str) -> f64 {
     let after = stderr
-        .rsplit_once("e.g. to ")
+        .rsplit_once("--set solver.step=")
         .unwrap_or_else(|| panic!("no advice in {stderr}"))
         .1;
     after
@@ -87,8 +87,9 @@ fn advised_step(stderr: &str) -> f64 {
         .unwrap()
 }
 
-/// Runs the case, following the advised step while it is refused (at most
-/// three times, as a user would): the summary and the step it ran at.
+/// Runs the case at a user's step of 0.1, following the advised step while
+/// it is refused (at most three times, as a user would): the summary and
+/// the step it ran at.
 fn run_as_advised(config: &str, sets: &[&str]) -> (Value, f64) {
     let mut step = 0.1;
     for _ in 0..4 {
@@ -104,22 +105,28 @@ fn run_as_advised(config: &str, sets: &[&str]) -> (Value, f64) {
 }
 
 /// δ1 = 7 printed AFM = 6.7e7 and δ1 = 10 R/(Mg) = 1.3e84 with exit 0: the
-/// vehicle's period was ignored. Now the step is refused as unstable, with
-/// a smaller one advised; at that step the run agrees with a finer one.
+/// vehicle's period was ignored. Now a user's step of 0.1 is refused as
+/// unstable, with a smaller one advised as an exact `--set`; at that step
+/// the run agrees with a finer one, and at defaults the engine takes a
+/// stable step by itself and agrees too.
 #[test]
 fn stiff_vehicles_are_refused_then_right_at_the_advised_step() {
     for delta1 in ["7", "10"] {
         let ratio = format!("load.frequency_ratio={delta1}");
-        let (code, _, stderr) = run(FIG11, &[&ratio]);
+        let (code, _, stderr) = run(FIG11, &[&ratio, "solver.step=0.1"]);
         assert_eq!(code, 3, "{stderr}");
         assert!(
-            stderr.contains("solver.step = 0.1") && stderr.contains("stability"),
+            stderr.contains("solver.step = 0.1") && stderr.contains("stable"),
             "{stderr}"
         );
         let (got, step) = run_as_advised(FIG11, &[&ratio]);
         let finer = format!("solver.step={}", step / 4.0);
         let (_, reference, _) = run(FIG11, &[&ratio, &finer]);
-        agrees(&got, &reference.unwrap());
+        let reference = reference.unwrap();
+        agrees(&got, &reference);
+        let (code, defaults, stderr) = run(FIG11, &[&ratio]);
+        assert_eq!(code, 0, "{stderr}");
+        agrees(&defaults.unwrap(), &reference);
     }
 }
 
@@ -131,13 +138,13 @@ fn an_unstable_step_is_refused_before_the_run() {
     assert_eq!(code, 3);
     assert!(summary.is_none());
     assert!(
-        stderr.contains("solver.step = 0.5") && stderr.contains("use solver.step <="),
+        stderr.contains("solver.step = 0.5") && stderr.contains("use --set solver.step="),
         "{stderr}"
     );
 }
 
-/// δ1 = 3 to 5 came out 1 to 3.4% low without a word: now each run is
-/// refused or agrees with a 4× finer one within its error.
+/// δ1 = 3 to 5 came out 1 to 3.4% low without a word: now each run at a
+/// user's step is refused or agrees with a 4× finer one within its error.
 #[test]
 fn stiffer_vehicles_are_right_or_refused() {
     for delta1 in ["3", "4", "5"] {
@@ -204,7 +211,7 @@ fn unbounded_runs_are_refused_up_front() {
         let (code, _, stderr) = run(FIG11, &[set]);
         assert_eq!(code, 2, "{set}: {stderr}");
         assert!(
-            stderr.contains("steps") && stderr.contains("at most"),
+            stderr.contains("steps") && stderr.contains("may take"),
             "{stderr}"
         );
         // Refused before any integration: a fraction of a second, even on a
@@ -387,7 +394,7 @@ fn a_lone_far_point_has_no_amplification_factor() {
         "{point}"
     );
     assert!(
-        stderr.contains("lane's centre") && stderr.contains("y/b = 0.45"),
+        stderr.contains("centre line") && stderr.contains("y/b = 0.45"),
         "{stderr}"
     );
     // Its static and dynamic extremes are still reported.
