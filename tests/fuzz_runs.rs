@@ -103,8 +103,15 @@ fn batch(first: u64, count: u64) {
                         || path.contains(".afm_max")
                         || path.contains(".x_at_af")
                         || path.ends_with("x_at_contact_lost")
-                        // A string, not a number: `[load]` names no preset.
-                        || path.ends_with(".vehicle.preset"),
+                        // Strings, not numbers: `[load]` names no preset,
+                        // a config may have no title.
+                        || path.ends_with(".vehicle.preset")
+                        || path == ".title"
+                        // The adaptive pair has no fixed step; a fixed
+                        // step no tolerance.
+                        || path == ".step"
+                        || path == ".step_s"
+                        || path == ".tolerance",
                     "case {case}: {path} is null"
                 ),
             }

@@ -8,7 +8,7 @@ use super::{
 
 /// The smallest `solver.max_error`: ten times the finest relative error an
 /// estimate claims ([`crate::engine::estimate::RESOLUTION`]).
-pub const SMALLEST_MAX_ERROR: f64 = 1e-7;
+pub const SMALLEST_MAX_ERROR: f64 = 1e-5;
 
 /// `[solver]`, every key range-checked.
 pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigError> {
@@ -95,7 +95,7 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
         return Err(out_of_range(
             "solver.max_error",
             display_number(max_error),
-            "must be a relative error in [1e-7, 1] (an estimate claims nothing below 1e-8 of \
+            "must be a relative error in [1e-5, 1] (an estimate claims nothing below 1e-6 of \
              its scale)",
         ));
     }

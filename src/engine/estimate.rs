@@ -34,7 +34,7 @@ use super::side_name;
 /// run and its companion agree closer than this, their errors need not
 /// shrink in step with `h⁴` (two rival peaks, errors of both signs), so a
 /// smaller difference is not evidence of a smaller error.
-pub const RESOLUTION: f64 = 1e-8;
+pub const RESOLUTION: f64 = 1e-6;
 /// The estimate's multiple of the difference between the run and its
 /// companion: 2 covers the run's error while the companion's is below half
 /// of it; 3 leaves room for the companion's sampling and rival peaks (1000
