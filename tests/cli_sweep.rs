@@ -127,7 +127,12 @@ fn a_failing_case_is_marked_and_the_study_goes_on() {
     );
     let out = bridgedyn()
         .args(["sweep", "configs/paper/fig11.toml"])
-        .args(["--grid", "load.lane=0.45,0.5", "--grid", "solver.step=0.1,0.3"])
+        .args([
+            "--grid",
+            "load.lane=0.45,0.5",
+            "--grid",
+            "solver.step=0.1,0.3",
+        ])
         .args([
             "--json",
             json.to_str().unwrap(),

@@ -88,10 +88,20 @@ fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
     // solver agree to rounding, so the numbers to 1e-12 and their estimates,
     // differences of nearly equal runs, to 1e-9.
     for key in ["interaction_force", "points"] {
-        assert_same_numbers(&peaks_only(&as_vehicle[key]), &peaks_only(&as_load[key]), 1e-12, key);
+        assert_same_numbers(
+            &peaks_only(&as_vehicle[key]),
+            &peaks_only(&as_load[key]),
+            1e-12,
+            key,
+        );
         assert_same_numbers(&as_vehicle[key], &as_load[key], 1e-9, key);
     }
-    assert_same_numbers(&as_vehicle["error_estimate"], &as_load["error_estimate"], 1e-9, "error");
+    assert_same_numbers(
+        &as_vehicle["error_estimate"],
+        &as_load["error_estimate"],
+        1e-9,
+        "error",
+    );
 }
 
 /// The same fields with every `*_error` and `x_at_*` left out: the peaks'

@@ -312,7 +312,7 @@ impl Crossing {
         });
         if sampler.recorder.is_some() {
             for (t, stored) in &peaks {
-                sampler.evaluate(self, 0, *t, stored);
+                sampler.evaluate_all(self, *t, stored);
                 sampler.record_peak(self, *t, stored);
             }
         }
@@ -373,6 +373,42 @@ impl Crossing {
         positions: &mut [f64],
         out: &mut [f64],
     ) {
+        self.force_quantities(on, forces, out);
+        let layout = self.layout();
+        self.wheel_positions(t, positions);
+        for i in 0..layout.points {
+            let (w, m) = self.point_quantities(i, on, (t, v, acc), forces, positions);
+            let k = layout.point(i);
+            out[k..k + 4].copy_from_slice(&[w, -w, m, -m]);
+        }
+    }
+
+    /// Quantity `k` alone at one instant, as [`Self::quantities`] would give
+    /// it (for refining a peak).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn quantity(
+        &self,
+        k: usize,
+        on: &[bool],
+        (t, v, acc): (f64, &[f64], &[f64]),
+        forces: &[f64],
+        positions: &mut [f64],
+        out: &mut [f64],
+    ) -> f64 {
+        let layout = self.layout();
+        if k < layout.point(0) {
+            self.force_quantities(on, forces, out);
+            return out[k];
+        }
+        let (i, which) = ((k - layout.point(0)) / 4, (k - layout.point(0)) % 4);
+        self.wheel_positions(t, positions);
+        let (w, m) = self.point_quantities(i, on, (t, v, acc), forces, positions);
+        [w, -w, m, -m][which]
+    }
+
+    /// The total force over the weight and each axle's over its load, with
+    /// their negatives, into `out`.
+    fn force_quantities(&self, on: &[bool], forces: &[f64], out: &mut [f64]) {
         let system = &self.system;
         let layout = self.layout();
         let total: f64 = forces.iter().sum::<f64>() / system.weight;
@@ -393,40 +429,45 @@ impl Crossing {
             out[k] = if on { force / load } else { f64::NAN };
             out[k + 1] = if on { -force / load } else { f64::NAN };
         }
+    }
+
+    /// Each wheel's `x_w / a` at `t`, into `positions`.
+    fn wheel_positions(&self, t: f64, positions: &mut [f64]) {
+        let system = &self.system;
         for (p, wheel) in positions.iter_mut().zip(&system.wheels) {
             *p = system.wheel_position(wheel, t) / system.span;
         }
+    }
+
+    /// `(W, M)` at point `i`: the static lines under the wheels' forces, less
+    /// the retained modes' inertia and damping (and plus the probed modes'
+    /// direct part in a truncation pass).
+    fn point_quantities(
+        &self,
+        i: usize,
+        on: &[bool],
+        (t, v, acc): (f64, &[f64], &[f64]),
+        forces: &[f64],
+        positions: &[f64],
+    ) -> (f64, f64) {
+        let system = &self.system;
         let n = system.modes();
-        let lines = self.lines();
-        // Φ'' + 2ζpΦ' of each mode, once for every point.
-        let mut small = [0.0; 32];
-        let mut large = Vec::new();
-        let driven: &mut [f64] = if n <= small.len() {
-            &mut small[..n]
-        } else {
-            large.resize(n, 0.0);
-            &mut large
+        let driven = |shape: &[f64]| -> f64 {
+            shape
+                .iter()
+                .zip(acc[..n].iter().zip(&v[..n]))
+                .zip(&system.two_zeta_p)
+                .map(|((s, (a, v)), c)| s * (a + c * v))
+                .sum()
         };
-        for ((d, (a, v)), c) in driven
-            .iter_mut()
-            .zip(acc.iter().zip(v))
-            .zip(&system.two_zeta_p)
-        {
-            *d = a + c * v;
-        }
-        let dot =
-            |shape: &[f64]| -> f64 { shape.iter().zip(driven.iter()).map(|(s, d)| s * d).sum() };
-        for i in 0..layout.points {
-            let (sd, sm) = lines.response_with(on, i, positions, forces);
-            let (dw, dm) = self
-                .probe
-                .as_ref()
-                .map_or((0.0, 0.0), |p| p.direct_at(i, t));
-            let w = self.deck.deflection_unit * sd - dot(&self.inertia.0[i]) + dw;
-            let m = sm - dot(&self.inertia.1[i]) + dm;
-            let k = layout.point(i);
-            out[k..k + 4].copy_from_slice(&[w, -w, m, -m]);
-        }
+        let (sd, sm) = self.lines().response_with(on, i, positions, forces);
+        let (dw, dm) = self
+            .probe
+            .as_ref()
+            .map_or((0.0, 0.0), |p| p.direct_at(i, t));
+        let w = self.deck.deflection_unit * sd - driven(&self.inertia.0[i]) + dw;
+        let m = sm - driven(&self.inertia.1[i]) + dm;
+        (w, m)
     }
 }
 

@@ -123,6 +123,8 @@ struct Candidate {
     sample: Sample,
     lo: f64,
     hi: f64,
+    /// The samples at `lo` and `hi`, where there are any.
+    ends: [Option<f64>; 2],
     /// The stored steps spanning the bracket, earlier first.
     slots: [usize; 2],
 }
@@ -201,7 +203,10 @@ impl Pool {
     /// A new step begins: what was stored for the last one and nobody
     /// holds is freed.
     fn next_step(&mut self) {
-        for slot in [self.current.take(), self.previous.take()].into_iter().flatten() {
+        for slot in [self.current.take(), self.previous.take()]
+            .into_iter()
+            .flatten()
+        {
             if self.references[slot] == 0 {
                 self.free.push(slot);
             }
@@ -257,7 +262,8 @@ impl Maxima {
             {
                 let lo = track.before.map_or(last.t, |b| b.t);
                 let rank = vertex(track.before, last, Some(now));
-                self.offer(k, rank, last, (lo, t), steps);
+                let ends = [track.before.map(|b| b.v), Some(v)];
+                self.offer(k, (rank, ends), last, (lo, t), steps);
             }
             let track = &mut self.tracks[k];
             track.before = track.last;
@@ -275,13 +281,26 @@ impl Maxima {
         {
             let lo = before.map_or(last.t, |b| b.t);
             let rank = vertex(before, last, None);
-            self.offer(k, rank, last, (lo, last.t), steps);
+            self.offer(
+                k,
+                (rank, [before.map(|b| b.v), None]),
+                last,
+                (lo, last.t),
+                steps,
+            );
         }
     }
 
     /// Offers a bracket `[lo, hi]` about `sample`, ranked `rank`, to
     /// quantity `k`'s list.
-    fn offer(&mut self, k: usize, rank: f64, sample: Sample, (lo, hi): (f64, f64), steps: &Steps<'_>) {
+    fn offer(
+        &mut self,
+        k: usize,
+        (rank, ends): (f64, [Option<f64>; 2]),
+        sample: Sample,
+        (lo, hi): (f64, f64),
+        steps: &Steps<'_>,
+    ) {
         let list = &self.tracks[k].candidates;
         let weakest = (0..list.len()).min_by(|&a, &b| list[a].rank.total_cmp(&list[b].rank));
         if list.len() >= CANDIDATES && weakest.is_some_and(|w| list[w].rank >= rank) {
@@ -294,6 +313,7 @@ impl Maxima {
             sample,
             lo,
             hi,
+            ends,
             slots,
         };
         let list = &mut self.tracks[k].candidates;
@@ -337,7 +357,11 @@ impl Maxima {
         evaluate: &mut dyn FnMut(usize, f64, &StoredStep) -> f64,
     ) -> (Maximum, usize) {
         let mut list = self.tracks[k].candidates.clone();
-        list.sort_by(|a, b| b.rank.total_cmp(&a.rank).then(a.sample.t.total_cmp(&b.sample.t)));
+        list.sort_by(|a, b| {
+            b.rank
+                .total_cmp(&a.rank)
+                .then(a.sample.t.total_cmp(&b.sample.t))
+        });
         let mut best = Maximum {
             value: f64::NEG_INFINITY,
             t: f64::NAN,
@@ -380,16 +404,56 @@ impl Maxima {
             &[(c.lo, c.hi)]
         };
         let mut best = Maximum { value: v, t };
-        for &(lo, hi) in sides {
-            let start = if c.sample.kink { 0.5 * (lo + hi) } else { t };
-            let start_value = if c.sample.kink { f(start) } else { v };
-            let (at, value) = brent_max(&mut f, lo, start, hi, start_value);
+        for (side, &(lo, hi)) in sides.iter().enumerate() {
+            let (start, start_value, ends) = if c.sample.kink {
+                // The kink's own sample and the bracket's end are known: a
+                // midpoint makes three for a parabolic start.
+                let start = 0.5 * (lo + hi);
+                let ends = if side == 0 {
+                    [c.ends[0], Some(v)]
+                } else {
+                    [Some(v), c.ends[1]]
+                };
+                (start, f(start), ends)
+            } else {
+                (t, v, c.ends)
+            };
+            let known = [
+                ends[0].map(|f_lo| (lo, f_lo)),
+                ends[1].map(|f_hi| (hi, f_hi)),
+            ];
+            if c.sample.kink
+                && rises_to(known, (start, start_value), if side == 0 { hi } else { lo })
+            {
+                // Smooth between samples and rising all the way to the
+                // kink: the kink's own sample is the side's maximum.
+                continue;
+            }
+            let (at, value) = brent_max(&mut f, (lo, hi), (start, start_value), known);
             if value > best.value {
                 best = Maximum { value, t: at };
             }
         }
         best
     }
+}
+
+/// Whether the parabola through the two `known` ends and `mid` rises
+/// monotonically to the end at `kink` (its vertex, if a maximum, lies at or
+/// beyond it).
+fn rises_to(known: [Option<(f64, f64)>; 2], (tm, fm): (f64, f64), kink: f64) -> bool {
+    let [Some((t0, f0)), Some((t2, f2))] = known else {
+        return false;
+    };
+    let d01 = (fm - f0) / (tm - t0);
+    let d12 = (f2 - fm) / (t2 - tm);
+    let curvature = (d12 - d01) / (t2 - t0);
+    // f(t) = fm + s (t − tm) + c (t − tm)², with the slope s at tm.
+    let slope = d01 + curvature * (tm - t0);
+    let slope_at = |t: f64| slope + 2.0 * curvature * (t - tm);
+    let toward = if kink >= t2 { 1.0 } else { -1.0 };
+    let (from, to) = if toward > 0.0 { (t0, t2) } else { (t2, t0) };
+    toward * slope_at(from) >= 0.0 && toward * slope_at(to) >= 0.0
 }
 
 /// The value at the vertex of the parabola through three samples, when the
@@ -415,14 +479,15 @@ fn vertex(left: Option<Sample>, middle: Sample, right: Option<Sample>) -> f64 {
 
 /// The maximum of `f` on `[lo, hi]`, starting from `mid` with `f(mid) =
 /// f_mid`: Brent's method (parabolic interpolation with golden-section
-/// safeguards) on `−f`, to [`TIME_TOLERANCE`] of the bracket. The sampled
-/// `f_mid` is kept when nothing better is found.
+/// safeguards) on `−f`, to [`TIME_TOLERANCE`] of the bracket. Values `known`
+/// at the bracket's ends start it with a parabolic step through the three
+/// samples, as a sampled bracket has them. The sampled `f_mid` is kept when
+/// nothing better is found.
 pub fn brent_max(
     f: &mut impl FnMut(f64) -> f64,
-    lo: f64,
-    mid: f64,
-    hi: f64,
-    f_mid: f64,
+    (lo, hi): (f64, f64),
+    (mid, f_mid): (f64, f64),
+    known: [Option<(f64, f64)>; 2],
 ) -> (f64, f64) {
     const GOLDEN: f64 = 0.381_966_011_250_105;
     let (mut a, mut b) = (lo, hi);
@@ -433,6 +498,19 @@ pub fn brent_max(
     let (mut x, mut w, mut v) = (mid, mid, mid);
     let (mut fx, mut fw, mut fv) = (-f_mid, -f_mid, -f_mid);
     let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    if let [Some((t0, f0)), Some((t2, f2))] = known
+        && t0 < mid
+        && mid < t2
+    {
+        // The better end is the second-best point, the other the third.
+        let ((tw, gw), (tv, gv)) = if f0 >= f2 {
+            ((t0, f0), (t2, f2))
+        } else {
+            ((t2, f2), (t0, f0))
+        };
+        (w, fw, v, fv) = (tw, -gw, tv, -gv);
+        e = b - a;
+    }
     for _ in 0..100 {
         let m = 0.5 * (a + b);
         if (x - m).abs() <= 2.0 * tol - 0.5 * (b - a) {
@@ -503,15 +581,42 @@ mod tests {
     fn brent_finds_the_maximum_of_a_smooth_bracket() {
         let mut f = |t: f64| (3.0 * t).sin();
         let peak = std::f64::consts::PI / 6.0;
-        let (t, v) = brent_max(&mut f, 0.3, 0.45, 0.7, (3.0f64 * 0.45).sin());
+        let (t, v) = brent_max(
+            &mut f,
+            (0.3, 0.7),
+            (0.45, (3.0f64 * 0.45).sin()),
+            [None, None],
+        );
         assert!((t - peak).abs() < 1e-3 * 0.4, "{t}");
         assert!((v - 1.0).abs() < 1e-8, "{v}");
+    }
+
+    /// Started with the bracket's samples, the parabola takes it at once.
+    #[test]
+    fn brent_from_three_samples_starts_with_their_parabola() {
+        let mut calls = 0;
+        let mut f = |t: f64| {
+            calls += 1;
+            1.0 - (t - 0.41).powi(2)
+        };
+        let g = |t: f64| 1.0 - (t - 0.41f64).powi(2);
+        let (t, v) = brent_max(
+            &mut f,
+            (0.3, 0.7),
+            (0.5, g(0.5)),
+            [Some((0.3, g(0.3))), Some((0.7, g(0.7)))],
+        );
+        assert!(
+            (t - 0.41).abs() < 1e-6 && (v - 1.0).abs() < 1e-12,
+            "{t} {v}"
+        );
+        assert!(calls <= 6, "{calls} evaluations");
     }
 
     #[test]
     fn a_maximum_at_the_bracket_end_is_approached() {
         let mut f = |t: f64| t;
-        let (t, v) = brent_max(&mut f, 0.0, 0.5, 1.0, 0.5);
+        let (t, v) = brent_max(&mut f, (0.0, 1.0), (0.5, 0.5), [None, None]);
         assert!(t > 1.0 - 3e-4 && v > 1.0 - 3e-4, "{t} {v}");
     }
 }

@@ -190,7 +190,10 @@ impl Crossing {
             points: (0..layout.points)
                 .map(|i| {
                     let k = layout.point(i);
-                    (scales[k].min(scales[k + 1]), scales[k + 2].min(scales[k + 3]))
+                    (
+                        scales[k].min(scales[k + 1]),
+                        scales[k + 2].min(scales[k + 3]),
+                    )
                 })
                 .collect(),
             wheels: self
@@ -207,16 +210,6 @@ impl Crossing {
         richer.system.shift = Some(probe.clone());
         richer.probe = Some(probe);
         let shifted = richer.pass(pass, None)?;
-        if std::env::var("BRIDGEDYN_DEBUG_TRUNCATION").is_ok() {
-            for (k, (a, b)) in run.maxima.iter().zip(&shifted.maxima).enumerate() {
-                eprintln!(
-                    "{k}: {} -> {} ({:e})",
-                    a.value,
-                    b.value,
-                    (a.value - b.value).abs() / scales[k]
-                );
-            }
-        }
         let largest = run
             .maxima
             .iter()

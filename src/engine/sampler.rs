@@ -156,7 +156,10 @@ impl Sampler {
             self.sample(crossing, step, &on, t, kind, maxima);
             before = t;
         }
-        let flying_over = self.restart_flying.take().unwrap_or_else(|| self.flying.clone());
+        let flying_over = self
+            .restart_flying
+            .take()
+            .unwrap_or_else(|| self.flying.clone());
         let previous = self
             .previous
             .get_or_insert_with(|| StoredStep::new(step.q0.len()));
@@ -237,6 +240,20 @@ impl Sampler {
         crossing
             .system
             .accel_and_forces_with(&span, t, &self.q, &self.v, &mut self.acc, forces);
+        crossing.quantity(
+            k,
+            &stored.on,
+            (t, &self.v, &self.acc),
+            &self.forces,
+            &mut self.positions,
+            &mut self.values,
+        )
+    }
+
+    /// Every quantity at `t` inside `stored`, into the scratch (for a
+    /// recorded peak).
+    pub fn evaluate_all(&mut self, crossing: &Crossing, t: f64, stored: &StoredStep) {
+        self.evaluate(crossing, 0, t, stored);
         crossing.quantities(
             &stored.on,
             t,
@@ -246,7 +263,6 @@ impl Sampler {
             &mut self.positions,
             &mut self.values,
         );
-        self.values[k]
     }
 
     /// The earliest switch in `(lo, hi]`, `(time, wheel)`, from the state

@@ -82,7 +82,10 @@ fn grow(crossing: &Crossing, run: &CrossingRun, target: f64) -> Result<Vec<ModeI
     let mut ids = crossing.deck.modes.ids.clone();
     ids.extend(added);
     if ids.len() > MAX_MODES {
-        return Err(format!("{} modes, above the {MAX_MODES} the engine retains by itself", ids.len()));
+        return Err(format!(
+            "{} modes, above the {MAX_MODES} the engine retains by itself",
+            ids.len()
+        ));
     }
     Ok(ids)
 }
@@ -98,7 +101,8 @@ fn reciprocal(crossing: &Crossing, j: usize) -> bool {
         .zip(&crossing.lane_of_wheel)
         .filter(|(w, _)| w.stiffness > 0.0)
         .all(|(_, &lane)| {
-            let weight = |m: &crate::bridge::LaneModes, i: usize| m.load[lane][i] * m.shape[lane][i];
+            let weight =
+                |m: &crate::bridge::LaneModes, i: usize| m.load[lane][i] * m.shape[lane][i];
             let largest = (0..modes.len())
                 .map(|i| weight(modes, i).abs())
                 .fold(weight(probe, j).abs(), f64::max);
@@ -110,7 +114,9 @@ impl Crossing {
     /// This crossing (its vehicle, road and settings) on the modes `ids`.
     pub fn with_modes(&self, scenario: &Scenario, ids: &[ModeId]) -> Result<Self, Error> {
         let probe = probe_modes(scenario, ids);
-        let deck = self.deck.with_modes(scenario, self.vehicle.patch, ids, &probe)?;
+        let deck = self
+            .deck
+            .with_modes(scenario, self.vehicle.patch, ids, &probe)?;
         Crossing::new(
             Arc::new(deck),
             scenario,

@@ -160,7 +160,14 @@ impl Probe {
                         step = Some(propagator);
                     }
                 }
-                let share = probe.accumulate(crossing, (modes, j, h), (&trig, s), state, forcing[s] / p2, scales);
+                let share = probe.accumulate(
+                    crossing,
+                    (modes, j, h),
+                    (&trig, s),
+                    state,
+                    forcing[s] / p2,
+                    scales,
+                );
                 probe.importance[j] = probe.importance[j].max(share);
             }
         }
@@ -186,7 +193,10 @@ impl Probe {
         for (w, wheel) in system.wheels.iter().enumerate() {
             let (sin, cos) = trig.at(s, w, h);
             let y = modes.shape[crossing.lane_of_wheel[w]][j];
-            let (d, d_rate) = (y * sin * phi, y * (sin * rate + system.speed * k * cos * phi));
+            let (d, d_rate) = (
+                y * sin * phi,
+                y * (sin * rate + system.speed * k * cos * phi),
+            );
             let entry = &mut self.shift[s * self.wheels + w];
             entry.0 += d;
             entry.1 += d_rate;
@@ -202,7 +212,9 @@ impl Probe {
             let entry = &mut self.direct[s * self.points + i];
             entry.0 += dw;
             entry.1 += dm;
-            share = share.max(dw.abs() / scales.points[i].0).max(dm.abs() / scales.points[i].1);
+            share = share
+                .max(dw.abs() / scales.points[i].0)
+                .max(dm.abs() / scales.points[i].1);
         }
         share
     }
