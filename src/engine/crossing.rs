@@ -267,6 +267,17 @@ impl Crossing {
     /// Integrates the crossing as `pass` says and follows every quantity,
     /// recording at most `record` samples of it.
     pub fn pass(&self, pass: Pass, record: Option<usize>) -> Result<PassPeaks, Error> {
+        self.pass_refined(pass, record, true)
+    }
+
+    /// [`Self::pass`], its peaks refined or left as sampled (`refine`:
+    /// false when only the history matters).
+    pub(super) fn pass_refined(
+        &self,
+        pass: Pass,
+        record: Option<usize>,
+        refine: bool,
+    ) -> Result<PassPeaks, Error> {
         let layout = self.layout();
         let mut maxima = Maxima::new(layout.count());
         let mut sampler = Sampler::new(self, pass.spacing);
@@ -307,9 +318,11 @@ impl Crossing {
                 self.system.wheels.len(),
             )));
         }
-        let (maxima, peaks) = maxima.finish(&steps, &mut |k, t, stored| {
-            sampler.evaluate(self, k, t, stored)
-        });
+        let (maxima, peaks) = if refine {
+            maxima.finish(&steps, &mut |k, t, stored| sampler.evaluate(self, k, t, stored))
+        } else {
+            (Vec::new(), Vec::new())
+        };
         if sampler.recorder.is_some() {
             for (t, stored) in &peaks {
                 sampler.evaluate_all(self, *t, stored);

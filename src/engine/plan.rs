@@ -156,6 +156,27 @@ impl Plan {
         }
     }
 
+    /// The companion of a fixed RKN4 run at `step` s: the sixth-order
+    /// solution of RKN6(4)6FM at the same step when nothing is damped (the
+    /// accelerations do not read the velocities), which is 20 to 300 times
+    /// more accurate than RKN4 there wherever `hω <= 1` (from the
+    /// eigenvalues of [`rkn::stability::amplification`]: at `hω = 0.63`
+    /// RKN4's relative frequency error is 4.7e-4, RKN6's 1e-7); otherwise
+    /// RKN4 at half the step, 16 times more accurate in its asymptotic range.
+    /// Either samples its steps' ends, as the run does; the peaks are refined
+    /// on the dense output, so the difference from the run measures the
+    /// integration alone.
+    pub fn companion(&self, step: f64) -> Pass {
+        if self.damped {
+            return self.fixed(0.5 * step);
+        }
+        Pass {
+            scheme: Scheme::Rkn64,
+            control: StepControl::Fixed { step },
+            spacing: step.min(self.sample_limit),
+        }
+    }
+
     /// The first fixed step, s: the user's `solver.step`, refused when
     /// unstable; or, at defaults, [`DEFAULT_STEP`] of `T_min`, within the
     /// stability limit and [`MIN_STEPS`] per crossing.

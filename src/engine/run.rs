@@ -10,7 +10,7 @@ use super::plan::{CostLimit, Pass, Scheme, round_down};
 use super::record::VehicleSample;
 use super::truncation::{Probe, ProbeScales};
 use crate::Error;
-use crate::config::{Integration, display_number};
+use crate::config::{Contact, Integration, display_number};
 use std::sync::Arc;
 
 /// How the reported pass was integrated.
@@ -119,7 +119,7 @@ impl Crossing {
             return Err(self.refused(key, value, limit));
         }
         let mut run = self.pass(self.plan.fixed(step), record)?;
-        let mut companion = self.pass(self.plan.fixed(0.5 * step), record)?;
+        let mut companion = self.pass(self.plan.companion(step), None)?;
         let mut refinements = 0;
         loop {
             let estimate = Estimate::new(self, &run, &companion, 0.0);
@@ -149,8 +149,13 @@ impl Crossing {
             }
             step *= 0.5;
             refinements += 1;
-            run = companion;
-            companion = self.pass(self.plan.fixed(0.5 * step), record)?;
+            // A companion at half the step is the next run; a sixth-order
+            // one at the same step is not.
+            run = match self.plan.companion(2.0 * step).step() {
+                Some(h) if h == step && record.is_none() => companion,
+                _ => self.pass(self.plan.fixed(step), record)?,
+            };
+            companion = self.pass(self.plan.companion(step), None)?;
         }
     }
 
@@ -206,19 +211,98 @@ impl Crossing {
         let modes = (&self.deck.probe, &self.probe_damping[..]);
         let probe = Arc::new(Probe::new(self, modes, &run.history, &judged));
         let importance = probe.importance.clone();
+        let changes = match self.contact {
+            Contact::Linear => self.perturbed_changes(run, pass, probe)?,
+            Contact::Unilateral => self.shifted_changes(run, pass, probe)?,
+        };
+        let largest = changes
+            .iter()
+            .zip(scales)
+            .map(|(change, scale)| change / scale)
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max);
+        Ok((super::truncation::SAFETY * largest, importance))
+    }
+
+    /// Each peak's change with the probed modes, by linearity: the run's
+    /// own samples plus the perturbation the modes cause, the deck under
+    /// the wheels shifted by `d_w` with no static load and no road,
+    /// integrated at twice the run's step (it need only be accurate to a
+    /// share of itself), plus their direct part at the points.
+    fn perturbed_changes(
+        &self,
+        run: &PassPeaks,
+        pass: Pass,
+        probe: Arc<Probe>,
+    ) -> Result<Vec<f64>, Error> {
+        let mut perturbed = self.clone();
+        perturbed.system.perturbed_by(probe.clone());
+        let coarse = match pass.step() {
+            Some(h) => self.plan.fixed(2.0 * h),
+            None => pass,
+        };
+        let history = perturbed.pass_refined(coarse, None, false)?.history;
+        let count = self.layout().count();
+        let layout = self.layout();
+        let samples = run.history.t.len();
+        let mut changes = vec![0.0; count];
+        for (k, change) in changes.iter_mut().enumerate() {
+            let direct = |t: f64| -> f64 {
+                if k < layout.point(0) {
+                    return 0.0;
+                }
+                let (i, which) = ((k - layout.point(0)) / 4, (k - layout.point(0)) % 4);
+                let (w, m) = probe.direct_at(i, t);
+                [w, -w, m, -m][which]
+            };
+            let (mut before, mut after) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for s in 0..samples {
+                let t = run.history.t[s];
+                let value = run.history.values[s * count + k];
+                if value.is_nan() {
+                    continue;
+                }
+                let delta = history.value_at(k, count, t) + direct(t);
+                before = before.max(value);
+                if delta.is_finite() {
+                    after = after.max(value + delta);
+                }
+            }
+            *change = if before.is_finite() && after.is_finite() {
+                (after - before).abs()
+            } else {
+                0.0
+            };
+        }
+        Ok(changes)
+    }
+
+    /// Each peak's change with the probed modes, from the crossing rerun at
+    /// the run's step with the deck shifted by `d_w` and the points by the
+    /// modes' direct part (unilateral contact, where flights make the
+    /// response to the shift nonlinear).
+    fn shifted_changes(
+        &self,
+        run: &PassPeaks,
+        pass: Pass,
+        probe: Arc<Probe>,
+    ) -> Result<Vec<f64>, Error> {
         let mut richer = self.clone();
         richer.system.shift = Some(probe.clone());
         richer.probe = Some(probe);
         let shifted = richer.pass(pass, None)?;
-        let largest = run
+        Ok(run
             .maxima
             .iter()
             .zip(&shifted.maxima)
-            .zip(scales)
-            .filter(|((a, b), _)| a.value.is_finite() && b.value.is_finite())
-            .map(|((a, b), scale)| (a.value - b.value).abs() / scale)
-            .fold(0.0, f64::max);
-        Ok((super::truncation::SAFETY * largest, importance))
+            .map(|(a, b)| {
+                if a.value.is_finite() && b.value.is_finite() {
+                    (a.value - b.value).abs()
+                } else {
+                    0.0
+                }
+            })
+            .collect())
     }
 
     /// The user's fixed step is too coarse for `max_error`.

@@ -217,7 +217,7 @@ impl Sampler {
         );
         self.record(crossing, step, t);
         if let Some(history) = &mut self.history {
-            history.push(t, on, &self.forces);
+            history.push(t, on, &self.forces, &self.values);
         }
         let steps = Steps {
             current: (step, on, &self.flying),

@@ -205,6 +205,20 @@ impl MultiAxleSystem {
         }
     }
 
+    /// This system as the perturbation a deck shifted by `probe` under the
+    /// wheels causes: no static loads, no road, at rest at the start (the
+    /// equations are linear in all three, so the perturbed response less the
+    /// run's is this one's).
+    pub fn perturbed_by(&mut self, probe: std::sync::Arc<super::truncation::Probe>) {
+        for wheel in &mut self.wheels {
+            wheel.static_load = 0.0;
+        }
+        self.set_road(road::Surface::flat());
+        self.initial = vec![0.0; self.vehicle_dofs];
+        self.initial_offset = self.initial.clone();
+        self.shift = Some(probe);
+    }
+
     /// The vehicle's `M⁻¹` and rigid-road `K`.
     pub fn vehicle_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
         let n = self.vehicle_dofs;

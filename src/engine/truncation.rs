@@ -58,25 +58,43 @@ pub fn probe_modes(scenario: &Scenario, retained: &[ModeId]) -> Vec<ModeId> {
 }
 
 /// What the run's reported pass leaves for the probe: every wheel's force
-/// at every sample, with whether it was on the deck.
+/// at every sample, with whether it was on the deck, and every followed
+/// quantity there.
 #[derive(Debug, Clone, Default)]
 pub struct ForceHistory {
     /// The sample times, ascending (repeated where the force jumps).
     pub t: Vec<f64>,
     /// `[sample][wheel]`: the contact force, 0 off the deck.
     pub forces: Vec<f64>,
+    /// `[sample][quantity]`: the followed quantities, in the crossing's
+    /// layout order (`NaN` where one is not defined).
+    pub values: Vec<f64>,
 }
 
 impl ForceHistory {
-    /// Notes the forces on the deck at `t`.
-    pub fn push(&mut self, t: f64, on: &[bool], forces: &[f64]) {
+    /// Notes the forces on the deck and the quantities at `t`.
+    pub fn push(&mut self, t: f64, on: &[bool], forces: &[f64], values: &[f64]) {
         self.t.push(t);
-        self.forces.extend(
-            forces
-                .iter()
-                .zip(on)
-                .map(|(&f, &on)| if on { f } else { 0.0 }),
-        );
+        let on_deck = forces.iter().zip(on).map(|(&f, &on)| if on { f } else { 0.0 });
+        self.forces.extend(on_deck);
+        self.values.extend_from_slice(values);
+    }
+
+    /// Quantity `k` of `count` at `t`, linear between samples (the later of
+    /// two samples at one instant).
+    pub fn value_at(&self, k: usize, count: usize, t: f64) -> f64 {
+        let n = self.t.len();
+        let value = |s: usize| self.values[s * count + k];
+        match self.t.partition_point(|&s| s <= t) {
+            0 => value(0),
+            a if a == n => value(n - 1),
+            a => {
+                let (i, j) = (a - 1, a);
+                let (ti, tj) = (self.t[i], self.t[j]);
+                let u = if tj > ti { (t - ti) / (tj - ti) } else { 1.0 };
+                value(i) + u * (value(j) - value(i))
+            }
+        }
     }
 }
 
@@ -85,19 +103,17 @@ impl ForceHistory {
 pub struct Probe {
     /// The sample times.
     pub t: Vec<f64>,
-    /// `[sample][wheel]`: `(d_w, d_w')`, how much further the deck under the
-    /// wheel has moved down, and how fast.
-    pub shift: Vec<(f64, f64)>,
-    /// `[sample][point]`: `(ΔW, ΔM)`, the added modes' own inertia at the
-    /// points.
-    pub direct: Vec<(f64, f64)>,
+    /// `[wheel][sample]`: how much further the deck under the wheel has
+    /// moved down, `d_w`, and how fast, `d_w'`.
+    pub shift: Vec<(Vec<f64>, Vec<f64>)>,
+    /// `[point][sample]`: the added modes' own inertia at the point,
+    /// `(ΔW, ΔM)`.
+    pub direct: Vec<(Vec<f64>, Vec<f64>)>,
     /// Per added mode, the largest share of a scale it moves on its own:
     /// its inertia at a point over that point's scale, or the force its
     /// deck motion puts through a wheel's spring and damper over the
     /// axle's static load. For choosing modes, not an estimate.
     pub importance: Vec<f64>,
-    wheels: usize,
-    points: usize,
 }
 
 /// What the probe judges one mode's importance against: each point's
@@ -110,6 +126,13 @@ pub struct ProbeScales {
     pub wheels: Vec<f64>,
 }
 
+/// One mode's response at every sample: `Φ`, `Φ'` and `Φ − g/p²`.
+struct ModeResponse {
+    phi: Vec<f64>,
+    rate: Vec<f64>,
+    dynamic: Vec<f64>,
+}
+
 impl Probe {
     /// The added modes `modes` (damping ratios `zeta`) driven by `history`
     /// on `crossing`'s wheels.
@@ -119,144 +142,156 @@ impl Probe {
         history: &ForceHistory,
         scales: &ProbeScales,
     ) -> Self {
-        let system = &crossing.system;
-        let wheels = system.wheels.len();
+        let wheels = crossing.system.wheels.len();
         let points = crossing.deck.points.len();
         let samples = history.t.len();
+        let zeros = || (vec![0.0; samples], vec![0.0; samples]);
         let mut probe = Self {
             t: history.t.clone(),
-            shift: vec![(0.0, 0.0); samples * wheels],
-            direct: vec![(0.0, 0.0); samples * points],
+            shift: (0..wheels).map(|_| zeros()).collect(),
+            direct: (0..points).map(|_| zeros()).collect(),
             importance: vec![0.0; modes.len()],
-            wheels,
-            points,
         };
         let trig = WheelTrig::new(crossing, &modes.wavenumber, &history.t);
-        let mut forcing = vec![0.0; samples];
+        let forces: Vec<Vec<f64>> = (0..wheels)
+            .map(|w| (0..samples).map(|s| history.forces[s * wheels + w]).collect())
+            .collect();
         for j in 0..modes.len() {
-            let oscillator = Oscillator {
-                frequency: modes.omega[j],
-                damping: zeta[j],
-            };
             let h = trig.harmonic(modes.wavenumber[j]);
-            let loads: Vec<f64> = (0..wheels)
-                .map(|w| modes.load[crossing.lane_of_wheel[w]][j] / modes.modal_mass[j])
-                .collect();
-            for (s, g) in forcing.iter_mut().enumerate() {
-                *g = (0..wheels)
-                    .map(|w| loads[w] * trig.at(s, w, h).0 * history.forces[s * wheels + w])
-                    .sum();
-            }
-            let mut state = (0.0, 0.0);
-            let mut step: Option<LinearStep> = None;
-            let p2 = modes.omega[j] * modes.omega[j];
-            for s in 0..samples {
-                if s > 0 {
-                    let dt = history.t[s] - history.t[s - 1];
-                    if dt > 0.0 {
-                        let reuse = step.filter(|p| (p.length() - dt).abs() <= 1e-14 * dt);
-                        let propagator = reuse.unwrap_or_else(|| oscillator.step(dt));
-                        state = propagator.advance(state, (forcing[s - 1], forcing[s]));
-                        step = Some(propagator);
-                    }
-                }
-                let share = probe.accumulate(
-                    crossing,
-                    (modes, j, h),
-                    (&trig, s),
-                    state,
-                    forcing[s] / p2,
-                    scales,
-                );
-                probe.importance[j] = probe.importance[j].max(share);
-            }
+            let response = respond(crossing, (modes, zeta, j, h), &trig, &forces, &history.t);
+            probe.importance[j] = probe.add_mode(crossing, (modes, j, h), &trig, &response, scales);
         }
         probe
     }
 
-    /// Adds mode `j`'s state `(Φ, Φ')` at sample `s`, less its quasi-static
-    /// part `g/p²` at the points, to the shifts and direct parts; returns
-    /// its largest share of a scale there.
-    #[allow(clippy::too_many_arguments)]
-    fn accumulate(
+    /// Adds mode `j`'s response to the shifts and direct parts; returns its
+    /// largest share of a scale.
+    fn add_mode(
         &mut self,
         crossing: &Crossing,
         (modes, j, h): (&LaneModes, usize, usize),
-        (trig, s): (&WheelTrig, usize),
-        (phi, rate): (f64, f64),
-        quasi_static: f64,
+        trig: &WheelTrig,
+        response: &ModeResponse,
         scales: &ProbeScales,
     ) -> f64 {
         let system = &crossing.system;
-        let k = modes.wavenumber[j];
+        let speed_k = system.speed * modes.wavenumber[j];
         let mut share: f64 = 0.0;
         for (w, wheel) in system.wheels.iter().enumerate() {
-            let (sin, cos) = trig.at(s, w, h);
             let y = modes.shape[crossing.lane_of_wheel[w]][j];
-            let (d, d_rate) = (
-                y * sin * phi,
-                y * (sin * rate + system.speed * k * cos * phi),
-            );
-            let entry = &mut self.shift[s * self.wheels + w];
-            entry.0 += d;
-            entry.1 += d_rate;
-            let force = wheel.stiffness * d + wheel.damping * d_rate;
-            share = share.max(force.abs() / scales.wheels[w]);
+            let (sines, cosines) = trig.column(w, h);
+            let (d, d_rate) = &mut self.shift[w];
+            let per_load = 1.0 / scales.wheels[w];
+            let mut largest: f64 = 0.0;
+            for s in 0..response.phi.len() {
+                let (phi, rate) = (response.phi[s], response.rate[s]);
+                let shift = y * sines[s] * phi;
+                let shift_rate = y * (sines[s] * rate + speed_k * cosines[s] * phi);
+                d[s] += shift;
+                d_rate[s] += shift_rate;
+                largest = largest.max((wheel.stiffness * shift + wheel.damping * shift_rate).abs());
+            }
+            share = share.max(largest * per_load);
         }
-        let dynamic = phi - quasi_static;
-        for i in 0..self.points {
-            let (dw, dm) = (
-                dynamic * modes.deflection_shape[i][j],
-                dynamic * modes.moment_shape[i][j],
-            );
-            let entry = &mut self.direct[s * self.points + i];
-            entry.0 += dw;
-            entry.1 += dm;
-            share = share
-                .max(dw.abs() / scales.points[i].0)
-                .max(dm.abs() / scales.points[i].1);
+        for i in 0..self.direct.len() {
+            let (sw, sm) = (modes.deflection_shape[i][j], modes.moment_shape[i][j]);
+            let (dw, dm) = &mut self.direct[i];
+            let mut largest: f64 = 0.0;
+            for (s, &dynamic) in response.dynamic.iter().enumerate() {
+                dw[s] += dynamic * sw;
+                dm[s] += dynamic * sm;
+                largest = largest.max(dynamic.abs());
+            }
+            let (per_w, per_m) = (sw.abs() / scales.points[i].0, sm.abs() / scales.points[i].1);
+            share = share.max(largest * per_w.max(per_m));
         }
         share
     }
 
     /// `(d_w, d_w')` of wheel `w` at `t`, linear between samples.
     pub fn shift_at(&self, w: usize, t: f64) -> (f64, f64) {
-        self.between(t, |s| self.shift[s * self.wheels + w])
+        let (d, rate) = &self.shift[w];
+        self.between(t, d, rate)
     }
 
     /// `(ΔW, ΔM)` at point `i` at `t`, linear between samples (the later of
     /// two samples at one instant).
     pub fn direct_at(&self, i: usize, t: f64) -> (f64, f64) {
-        self.between(t, |s| self.direct[s * self.points + i])
+        let (w, m) = &self.direct[i];
+        self.between(t, w, m)
     }
 
-    fn between(&self, t: f64, value: impl Fn(usize) -> (f64, f64)) -> (f64, f64) {
+    fn between(&self, t: f64, a: &[f64], b: &[f64]) -> (f64, f64) {
         let n = self.t.len();
         if n == 0 {
             return (0.0, 0.0);
         }
         let after = self.t.partition_point(|&s| s <= t);
         if after == 0 {
-            return value(0);
+            return (a[0], b[0]);
         }
         if after == n {
-            return value(n - 1);
+            return (a[n - 1], b[n - 1]);
         }
-        let (a, b) = (after - 1, after);
-        let (ta, tb) = (self.t[a], self.t[b]);
-        let u = if tb > ta { (t - ta) / (tb - ta) } else { 1.0 };
-        let (va, vb) = (value(a), value(b));
-        (va.0 + u * (vb.0 - va.0), va.1 + u * (vb.1 - va.1))
+        let (i, k) = (after - 1, after);
+        let (ti, tk) = (self.t[i], self.t[k]);
+        let u = if tk > ti { (t - ti) / (tk - ti) } else { 1.0 };
+        (a[i] + u * (a[k] - a[i]), b[i] + u * (b[k] - b[i]))
     }
+}
+
+/// Mode `j` driven from rest by `forces` (`[wheel][sample]`) at `times`,
+/// exactly for a forcing linear between samples.
+fn respond(
+    crossing: &Crossing,
+    (modes, zeta, j, h): (&LaneModes, &[f64], usize, usize),
+    trig: &WheelTrig,
+    forces: &[Vec<f64>],
+    times: &[f64],
+) -> ModeResponse {
+    let samples = times.len();
+    let mut forcing = vec![0.0; samples];
+    for (w, force) in forces.iter().enumerate() {
+        let load = modes.load[crossing.lane_of_wheel[w]][j] / modes.modal_mass[j];
+        let (sines, _) = trig.column(w, h);
+        for ((g, f), sin) in forcing.iter_mut().zip(force).zip(sines) {
+            *g += load * sin * f;
+        }
+    }
+    let oscillator = Oscillator {
+        frequency: modes.omega[j],
+        damping: zeta[j],
+    };
+    let p2 = modes.omega[j] * modes.omega[j];
+    let mut response = ModeResponse {
+        phi: vec![0.0; samples],
+        rate: vec![0.0; samples],
+        dynamic: vec![0.0; samples],
+    };
+    let (mut state, mut step): ((f64, f64), Option<LinearStep>) = ((0.0, 0.0), None);
+    for s in 0..samples {
+        if s > 0 {
+            let dt = times[s] - times[s - 1];
+            if dt > 0.0 {
+                let reuse = step.filter(|p| (p.length() - dt).abs() <= 1e-14 * dt);
+                let propagator = reuse.unwrap_or_else(|| oscillator.step(dt));
+                state = propagator.advance(state, (forcing[s - 1], forcing[s]));
+                step = Some(propagator);
+            }
+        }
+        response.phi[s] = state.0;
+        response.rate[s] = state.1;
+        response.dynamic[s] = state.0 - forcing[s] / p2;
+    }
+    response
 }
 
 /// `(sin k x_w, cos k x_w)` of every wheel on the deck at every sample, for
 /// each distinct wavenumber; `(0, 0)` off the deck, where a wheel neither
-/// loads nor reads the modes.
+/// loads nor reads the modes. Stored `[harmonic][wheel][sample]`.
 struct WheelTrig {
     harmonics: Vec<f64>,
-    wheels: usize,
-    values: Vec<(f64, f64)>,
+    columns: Vec<Vec<(Vec<f64>, Vec<f64>)>>,
 }
 
 impl WheelTrig {
@@ -265,24 +300,29 @@ impl WheelTrig {
         let mut harmonics = wavenumbers.to_vec();
         harmonics.sort_by(f64::total_cmp);
         harmonics.dedup();
-        let wheels = system.wheels.len();
-        let mut values = Vec::with_capacity(times.len() * wheels * harmonics.len());
-        for &t in times {
-            for wheel in &system.wheels {
-                let x = system.wheel_position(wheel, t);
-                let on = x > 0.0 && x < system.span;
-                values.extend(
-                    harmonics
-                        .iter()
-                        .map(|k| if on { (k * x).sin_cos() } else { (0.0, 0.0) }),
-                );
-            }
-        }
-        Self {
-            harmonics,
-            wheels,
-            values,
-        }
+        let columns = harmonics
+            .iter()
+            .map(|&k| {
+                system
+                    .wheels
+                    .iter()
+                    .map(|wheel| {
+                        times
+                            .iter()
+                            .map(|&t| {
+                                let x = system.wheel_position(wheel, t);
+                                if x > 0.0 && x < system.span {
+                                    (k * x).sin_cos()
+                                } else {
+                                    (0.0, 0.0)
+                                }
+                            })
+                            .unzip()
+                    })
+                    .collect()
+            })
+            .collect();
+        Self { harmonics, columns }
     }
 
     /// The index of wavenumber `k`.
@@ -293,7 +333,9 @@ impl WheelTrig {
             .expect("every probed wavenumber is listed")
     }
 
-    fn at(&self, sample: usize, wheel: usize, harmonic: usize) -> (f64, f64) {
-        self.values[(sample * self.wheels + wheel) * self.harmonics.len() + harmonic]
+    /// Wheel `w`'s sines and cosines of harmonic `h` at every sample.
+    fn column(&self, w: usize, h: usize) -> (&[f64], &[f64]) {
+        let (s, c) = &self.columns[h][w];
+        (s, c)
     }
 }
