@@ -319,7 +319,9 @@ impl Crossing {
             )));
         }
         let (maxima, peaks) = if refine {
-            maxima.finish(&steps, &mut |k, t, stored| sampler.evaluate(self, k, t, stored))
+            maxima.finish(&steps, &mut |k, t, stored| {
+                sampler.evaluate(self, k, t, stored)
+            })
         } else {
             (Vec::new(), Vec::new())
         };

@@ -242,39 +242,62 @@ impl Crossing {
             None => pass,
         };
         let history = perturbed.pass_refined(coarse, None, false)?.history;
-        let count = self.layout().count();
         let layout = self.layout();
-        let samples = run.history.t.len();
-        let mut changes = vec![0.0; count];
-        for (k, change) in changes.iter_mut().enumerate() {
-            let direct = |t: f64| -> f64 {
-                if k < layout.point(0) {
-                    return 0.0;
-                }
-                let (i, which) = ((k - layout.point(0)) / 4, (k - layout.point(0)) % 4);
-                let (w, m) = probe.direct_at(i, t);
-                [w, -w, m, -m][which]
+        let count = layout.count();
+        let (mut before, mut after) = (
+            vec![f64::NEG_INFINITY; count],
+            vec![f64::NEG_INFINITY; count],
+        );
+        let mut cursor = 0;
+        let mut delta = vec![0.0; count];
+        for (s, &t) in run.history.t.iter().enumerate() {
+            // The perturbation between its own samples, linear in time.
+            while cursor + 1 < history.t.len() && history.t[cursor + 1] <= t {
+                cursor += 1;
+            }
+            let next = (cursor + 1).min(history.t.len() - 1);
+            let (ta, tb) = (history.t[cursor], history.t[next]);
+            let u = if tb > ta {
+                ((t - ta) / (tb - ta)).clamp(0.0, 1.0)
+            } else {
+                0.0
             };
-            let (mut before, mut after) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for s in 0..samples {
-                let t = run.history.t[s];
+            for (k, d) in delta.iter_mut().enumerate() {
+                let (a, b) = (
+                    history.values[cursor * count + k],
+                    history.values[next * count + k],
+                );
+                *d = a + u * (b - a);
+            }
+            for i in 0..layout.points {
+                let (w, m) = probe.direct_at(i, t);
+                let k = layout.point(i);
+                for (offset, value) in [w, -w, m, -m].into_iter().enumerate() {
+                    delta[k + offset] += value;
+                }
+            }
+            for k in 0..count {
                 let value = run.history.values[s * count + k];
                 if value.is_nan() {
                     continue;
                 }
-                let delta = history.value_at(k, count, t) + direct(t);
-                before = before.max(value);
-                if delta.is_finite() {
-                    after = after.max(value + delta);
+                before[k] = before[k].max(value);
+                if delta[k].is_finite() {
+                    after[k] = after[k].max(value + delta[k]);
                 }
             }
-            *change = if before.is_finite() && after.is_finite() {
-                (after - before).abs()
-            } else {
-                0.0
-            };
         }
-        Ok(changes)
+        Ok(before
+            .iter()
+            .zip(&after)
+            .map(|(b, a)| {
+                if b.is_finite() && a.is_finite() {
+                    (a - b).abs()
+                } else {
+                    0.0
+                }
+            })
+            .collect())
     }
 
     /// Each peak's change with the probed modes, from the crossing rerun at

@@ -75,7 +75,10 @@ impl ForceHistory {
     /// Notes the forces on the deck and the quantities at `t`.
     pub fn push(&mut self, t: f64, on: &[bool], forces: &[f64], values: &[f64]) {
         self.t.push(t);
-        let on_deck = forces.iter().zip(on).map(|(&f, &on)| if on { f } else { 0.0 });
+        let on_deck = forces
+            .iter()
+            .zip(on)
+            .map(|(&f, &on)| if on { f } else { 0.0 });
         self.forces.extend(on_deck);
         self.values.extend_from_slice(values);
     }
@@ -99,7 +102,7 @@ impl ForceHistory {
 }
 
 /// The added modes' response at every sample of the history.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct Probe {
     /// The sample times.
     pub t: Vec<f64>,
@@ -114,6 +117,21 @@ pub struct Probe {
     /// deck motion puts through a wheel's spring and damper over the
     /// axle's static load. For choosing modes, not an estimate.
     pub importance: Vec<f64>,
+    /// Where the last lookup found its time: lookups come in time order,
+    /// so the next is almost always there or just after.
+    hint: std::sync::atomic::AtomicUsize,
+}
+
+impl Clone for Probe {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t.clone(),
+            shift: self.shift.clone(),
+            direct: self.direct.clone(),
+            importance: self.importance.clone(),
+            hint: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
 }
 
 /// What the probe judges one mode's importance against: each point's
@@ -151,10 +169,15 @@ impl Probe {
             shift: (0..wheels).map(|_| zeros()).collect(),
             direct: (0..points).map(|_| zeros()).collect(),
             importance: vec![0.0; modes.len()],
+            hint: std::sync::atomic::AtomicUsize::new(0),
         };
         let trig = WheelTrig::new(crossing, &modes.wavenumber, &history.t);
         let forces: Vec<Vec<f64>> = (0..wheels)
-            .map(|w| (0..samples).map(|s| history.forces[s * wheels + w]).collect())
+            .map(|w| {
+                (0..samples)
+                    .map(|s| history.forces[s * wheels + w])
+                    .collect()
+            })
             .collect();
         for j in 0..modes.len() {
             let h = trig.harmonic(modes.wavenumber[j]);
@@ -226,7 +249,7 @@ impl Probe {
         if n == 0 {
             return (0.0, 0.0);
         }
-        let after = self.t.partition_point(|&s| s <= t);
+        let after = self.after(t);
         if after == 0 {
             return (a[0], b[0]);
         }
@@ -237,6 +260,32 @@ impl Probe {
         let (ti, tk) = (self.t[i], self.t[k]);
         let u = if tk > ti { (t - ti) / (tk - ti) } else { 1.0 };
         (a[i] + u * (a[k] - a[i]), b[i] + u * (b[k] - b[i]))
+    }
+}
+
+impl Probe {
+    /// The first sample after `t` (`n` if none): from the last lookup's,
+    /// walking a few samples, else by bisection.
+    fn after(&self, t: f64) -> usize {
+        use std::sync::atomic::Ordering::Relaxed;
+        let times = &self.t;
+        let n = times.len();
+        let mut i = self.hint.load(Relaxed).min(n);
+        let fits = |i: usize| (i == 0 || times[i - 1] <= t) && (i == n || times[i] > t);
+        for _ in 0..4 {
+            if fits(i) {
+                self.hint.store(i, Relaxed);
+                return i;
+            }
+            i = if i < n && times[i] <= t {
+                i + 1
+            } else {
+                i.saturating_sub(1)
+            };
+        }
+        let found = times.partition_point(|&s| s <= t);
+        self.hint.store(found, Relaxed);
+        found
     }
 }
 
