@@ -99,6 +99,10 @@ struct Tally {
     /// Cases in which a wheel left the ground.
     flying: usize,
     null_amplifications: usize,
+    /// Cases whose truncation estimate exceeds their `solver.max_error`,
+    /// and the largest such estimate.
+    truncated: usize,
+    largest_truncation: f64,
     failed: usize,
     first_failure: Option<(String, String, u8)>,
 }
@@ -115,6 +119,11 @@ impl Tally {
                     .iter()
                     .any(|p| p.afd_max.is_none() || p.afm_max.is_none());
                 self.null_amplifications += usize::from(null);
+                if summary.truncation_estimate > summary.error_bound {
+                    self.truncated += 1;
+                    self.largest_truncation =
+                        self.largest_truncation.max(summary.truncation_estimate);
+                }
             }
             Err(failure) => {
                 self.rows += case.points.len().max(1);
@@ -133,6 +142,15 @@ impl Tally {
     }
 
     fn warn(&self, total: usize) {
+        if self.truncated > 0 {
+            eprintln!(
+                "warning: in {} of {total} cases the modes retained (solver.m, solver.n) truncate \
+                 a peak by more than solver.max_error (truncation_estimate up to {:.1e} in the \
+                 CSV); give neither solver.m nor solver.n and the engine picks modes within the \
+                 bound",
+                self.truncated, self.largest_truncation
+            );
+        }
         if self.flying > 0 {
             eprintln!(
                 "note: in {} of {total} cases a wheel leaves the ground (flights in the CSV)",

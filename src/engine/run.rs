@@ -159,6 +159,24 @@ impl Crossing {
         }
     }
 
+    /// One RKN4 pass at `step` (a fraction of the shortest period) with no
+    /// companion and no truncation probe, its peaks as a run's: a fine
+    /// reference for checking estimates, whose own estimates here are only
+    /// the static lines' bounds and the resolution floor.
+    pub fn single_pass(&self, step: f64) -> Result<CrossingRun, Error> {
+        let h = step * self.plan.shortest_period;
+        let pass = self.pass(self.plan.fixed(h), None)?;
+        let estimate = Estimate::new(self, &pass, &pass, 0.0);
+        let discretisation = Discretisation {
+            scheme: Scheme::Rkn4,
+            step: Some(h),
+            step_fraction: Some(step),
+            tolerance: None,
+            refinements: 0,
+        };
+        Ok(self.outcome(pass.clone(), pass, estimate, discretisation))
+    }
+
     /// The run of `run` against `companion`.
     fn outcome(
         &self,

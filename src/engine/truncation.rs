@@ -41,13 +41,13 @@ pub fn probe_modes(scenario: &Scenario, retained: &[ModeId]) -> Vec<ModeId> {
     let candidates: Vec<ModeId> = match scenario.model {
         BridgeModel::Plate => {
             let n = retained.iter().map(|id| id.1).max().unwrap_or(1);
-            let harmonics = (2 * top).max(top + 2);
+            let (harmonics, per_harmonic) = ((2 * top).max(top + 3), (2 * n).max(n + 3));
             (1..=harmonics)
-                .flat_map(|m| (1..=2 * n).map(move |k| (m, k)))
+                .flat_map(|m| (1..=per_harmonic).map(move |k| (m, k)))
                 .collect()
         }
         BridgeModel::Beam => {
-            let extra = top.max(2);
+            let extra = top.max(3);
             (1..=top + extra).map(|m| (m, 1)).collect()
         }
     };

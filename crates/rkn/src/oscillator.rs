@@ -16,7 +16,13 @@
 //! near 0, where the closed forms cancel). Then `x = Im(y)/ω_d` and
 //! `x' = Re(y) − ζp x`. No step is unstable or inaccurate for the
 //! oscillator itself, whatever `h p`: the only error is the forcing's
-//! departure from a straight line over the step. Valid for `0 <= ζ < 1`.
+//! departure from a straight line over the step.
+//!
+//! An overdamped oscillator (`ζ > 1`, as Rayleigh damping makes a high
+//! mode) has two real roots `λ_{1,2} = −ζp ± p sqrt(ζ² − 1)`; then
+//! `y_1 = x' − λ_2 x` and `y_2 = x' − λ_1 x` obey `y_k' = λ_k y_k + f` each,
+//! and `x = (y_1 − y_2)/(λ_1 − λ_2)`, `x' = y_1 + λ_2 x`. A critically
+//! damped one (`ζ = 1`, a double root) is taken a hair overdamped.
 
 /// A complex number, as much of one as the step needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,24 +102,52 @@ pub struct Oscillator {
 }
 
 /// The oscillator's propagator over one step length: every coefficient of
-/// [`Oscillator::advance`] that depends on `h` alone, so that many steps of
+/// [`LinearStep::advance`] that depends on `h` alone, so that many steps of
 /// one length cost a few multiplications each.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearStep {
     h: f64,
-    decay: f64,
-    omega_d: f64,
-    lambda_bar: Complex,
-    e: Complex,
-    h_phi1: Complex,
-    h_phi2: Complex,
+    roots: Roots,
+}
+
+/// The propagators of the two first-order equations the oscillator splits
+/// into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Roots {
+    /// `ζ < 1`: one complex `y` and its conjugate.
+    Complex {
+        decay: f64,
+        omega_d: f64,
+        lambda_bar: Complex,
+        e: Complex,
+        h_phi1: Complex,
+        h_phi2: Complex,
+    },
+    /// `ζ >= 1`: two real roots, each with `(λ, e^{λh}, hφ_1, hφ_2)`.
+    Real([(f64, f64, f64, f64); 2]),
 }
 
 impl Oscillator {
     /// The propagator over steps of length `h > 0`.
     pub fn step(&self, h: f64) -> LinearStep {
-        let decay = self.damping * self.frequency;
-        let omega_d = self.frequency * (1.0 - self.damping * self.damping).sqrt();
+        let p = self.frequency;
+        if self.damping >= 1.0 {
+            let zeta = self.damping.max(1.0 + 1e-7);
+            let root = p * (zeta * zeta - 1.0).sqrt();
+            let each = |lambda: f64| {
+                let (e, phi1, phi2) = phi(Complex {
+                    re: lambda * h,
+                    im: 0.0,
+                });
+                (lambda, e.re, h * phi1.re, h * phi2.re)
+            };
+            return LinearStep {
+                h,
+                roots: Roots::Real([each(-zeta * p + root), each(-zeta * p - root)]),
+            };
+        }
+        let decay = self.damping * p;
+        let omega_d = p * (1.0 - self.damping * self.damping).sqrt();
         let z = Complex {
             re: -decay * h,
             im: omega_d * h,
@@ -121,15 +155,17 @@ impl Oscillator {
         let (e, phi1, phi2) = phi(z);
         LinearStep {
             h,
-            decay,
-            omega_d,
-            lambda_bar: Complex {
-                re: -decay,
-                im: -omega_d,
+            roots: Roots::Complex {
+                decay,
+                omega_d,
+                lambda_bar: Complex {
+                    re: -decay,
+                    im: -omega_d,
+                },
+                e,
+                h_phi1: phi1.scale(h),
+                h_phi2: phi2.scale(h),
             },
-            e,
-            h_phi1: phi1.scale(h),
-            h_phi2: phi2.scale(h),
         }
     }
 }
@@ -143,14 +179,28 @@ impl LinearStep {
     /// `(x, x')` after the step from `(x, x')`, the forcing going linearly
     /// from `f0` to `f1`.
     pub fn advance(&self, (x, v): (f64, f64), (f0, f1): (f64, f64)) -> (f64, f64) {
-        let y = Complex { re: v, im: 0.0 }.add(self.lambda_bar.scale(-x));
-        let y1 = self
-            .e
-            .mul(y)
-            .add(self.h_phi1.scale(f0))
-            .add(self.h_phi2.scale(f1 - f0));
-        let x1 = y1.im / self.omega_d;
-        (x1, y1.re - self.decay * x1)
+        match self.roots {
+            Roots::Complex {
+                decay,
+                omega_d,
+                lambda_bar,
+                e,
+                h_phi1,
+                h_phi2,
+            } => {
+                let y = Complex { re: v, im: 0.0 }.add(lambda_bar.scale(-x));
+                let y1 = e.mul(y).add(h_phi1.scale(f0)).add(h_phi2.scale(f1 - f0));
+                let x1 = y1.im / omega_d;
+                (x1, y1.re - decay * x1)
+            }
+            Roots::Real([(l1, e1, a1, b1), (l2, e2, a2, b2)]) => {
+                // y_1 = x' − λ_2 x grows with λ_1, y_2 = x' − λ_1 x with λ_2.
+                let y1 = e1 * (v - l2 * x) + a1 * f0 + b1 * (f1 - f0);
+                let y2 = e2 * (v - l1 * x) + a2 * f0 + b2 * (f1 - f0);
+                let x1 = (y1 - y2) / (l1 - l2);
+                (x1, y1 + l2 * x1)
+            }
+        }
     }
 }
 
@@ -213,6 +263,29 @@ mod tests {
                 (state.1 - v).abs() <= 1e-12 * v.abs().max(1e-6),
                 "h {h}: {state:?} {v}"
             );
+        }
+    }
+
+    /// Overdamped, under a constant force from rest, the oscillator creeps
+    /// to the static deflection without overshoot: `x = (f/p²)(1 −
+    /// (λ₁ e^{λ₂t} − λ₂ e^{λ₁t})/(λ₁ − λ₂))`, and the same in many steps.
+    #[test]
+    fn an_overdamped_oscillator_creeps_as_its_closed_form() {
+        let o = Oscillator {
+            frequency: 5.0,
+            damping: 2.5,
+        };
+        let (p, z, f, t) = (5.0f64, 2.5f64, 2.0, 1.7);
+        let root = p * (z * z - 1.0).sqrt();
+        let (l1, l2) = (-z * p + root, -z * p - root);
+        let exact = f / (p * p) * (1.0 - (l1 * (l2 * t).exp() - l2 * (l1 * t).exp()) / (l1 - l2));
+        for steps in [1, 7, 300] {
+            let step = o.step(t / steps as f64);
+            let mut state = (0.0, 0.0);
+            for _ in 0..steps {
+                state = step.advance(state, (f, f));
+            }
+            assert!((state.0 - exact).abs() <= 1e-12 * exact, "{steps}: {state:?} {exact}");
         }
     }
 
