@@ -116,13 +116,16 @@ fn parse_grid_from(spec: &str, source: &str) -> Result<Grid, Error> {
 #[derive(Debug, Clone)]
 pub struct Study {
     parsed: config::ParsedConfig,
+    /// The config's folder, against which a `road.profile` is read.
+    folder: Option<std::path::PathBuf>,
     overrides: Vec<String>,
     grids: Vec<Grid>,
     total: usize,
 }
 
 impl Study {
-    /// The study of `grids` over the config `text` (named `origin`) after
+    /// The study of `grids` over the config `text` (read from the path
+    /// `origin`, whose folder a `road.profile` is relative to) after
     /// `overrides`. Its first case's keys and types are checked here, so
     /// that a key no case could take is a usage error before any work; a
     /// value out of range fails its own case only.
@@ -155,6 +158,9 @@ impl Study {
         }
         let study = Self {
             parsed: config::ParsedConfig::new(text, origin)?,
+            folder: std::path::Path::new(origin)
+                .parent()
+                .map(std::path::Path::to_path_buf),
             overrides: overrides.to_vec(),
             grids,
             total,
@@ -225,7 +231,9 @@ impl Study {
     fn configured(&self, index: usize) -> Result<Scenario, config::ConfigError> {
         let mut all = self.overrides.clone();
         all.extend(self.assignments(index));
-        self.parsed.scenario(&all)
+        let mut scenario = self.parsed.scenario(&all)?;
+        scenario.folder = self.folder.clone();
+        Ok(scenario)
     }
 
     /// A config error of case `index`, naming the case.

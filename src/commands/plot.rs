@@ -210,7 +210,9 @@ fn figure_of(input: &Path, args: &PlotArgs, jobs: usize) -> Result<Figure, Error
                     source,
                 }
             })?;
-            let scenario = crate::config::parse(&text, &origin, &args.overrides)?;
+            let mut scenario = crate::config::parse(&text, &origin, &args.overrides)?;
+            // A road.profile is relative to the config's folder, as for run.
+            scenario.folder = input.parent().map(std::path::Path::to_path_buf);
             let title = args
                 .title
                 .clone()

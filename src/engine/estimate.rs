@@ -1,18 +1,16 @@
 //! The error estimate of a run's peaks, from a companion more accurate than
 //! it, and the scale each error is judged on.
 //!
-//! **The estimate.** The run at the step `h` and its companion at `h/2`
-//! (or, for the adaptive pair, at a sixteenth of the tolerance and half the
-//! step cap) each follow every quantity's extremes on their own samples.
-//! Each peak's estimate is `S |P_h − P_{h/2}|`, `S` = [`SAFETY`]: the
-//! difference is the run's error less the companion's, and the companion's
-//! is a sixteenth of the run's in RKN4's asymptotic range and still smaller
-//! outside it, so the multiple covers the run's error while the companion's
-//! is well below it. The companion samples twice as densely, so the
-//! difference also measures the sampling: each pass refines a smooth
-//! maximum by the parabola through its best sample and the two either side,
-//! within `O(Δt³)`, so the run's sampling error is about eight times the
-//! companion's. To it are added the static lines' error bounds; an
+//! **The estimate.** The run at the step `h` and its companion (RKN6(4)6FM
+//! at `h`, or RKN4 at `h/2` when something is damped, or for the adaptive
+//! pair a sixteenth of the tolerance; [`super::plan`]) each follow every
+//! quantity's extremes, refined on their own dense output
+//! ([`super::peaks`]). Each peak's estimate is `S |P_run − P_companion|`,
+//! `S` = [`SAFETY`]: the difference is the run's error less the
+//! companion's, and the companion's is at most a sixteenth of the run's in
+//! RKN4's asymptotic range and still smaller outside it, so the multiple
+//! covers the run's error while the companion's is well below it. To it
+//! are added the static lines' error bounds; an
 //! estimate is never below [`RESOLUTION`] of its scale, nor below an
 //! adaptive pair's tolerance of it.
 //!

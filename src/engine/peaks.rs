@@ -301,9 +301,21 @@ impl Maxima {
         (lo, hi): (f64, f64),
         steps: &Steps<'_>,
     ) {
+        // Of equal ranks a kink's bracket is the stronger: its unexplored
+        // side can hold more than its sample (a moment's short dip just
+        // after a wheel enters, ranked with the zeros before it).
+        let strength = |c: &Candidate| (c.rank, c.sample.kink);
         let list = &self.tracks[k].candidates;
-        let weakest = (0..list.len()).min_by(|&a, &b| list[a].rank.total_cmp(&list[b].rank));
-        if list.len() >= CANDIDATES && weakest.is_some_and(|w| list[w].rank >= rank) {
+        let weakest = (0..list.len()).min_by(|&a, &b| {
+            let (x, y) = (strength(&list[a]), strength(&list[b]));
+            x.0.total_cmp(&y.0).then(x.1.cmp(&y.1))
+        });
+        if list.len() >= CANDIDATES
+            && weakest.is_some_and(|w| {
+                let (weakest_rank, weakest_kink) = strength(&list[w]);
+                weakest_rank > rank || (weakest_rank == rank && (weakest_kink || !sample.kink))
+            })
+        {
             return;
         }
         let slots = self.pool.slots_for(steps, (lo, hi));
@@ -349,8 +361,8 @@ impl Maxima {
     }
 
     /// Quantity `k`'s maximum: its candidates refined, best rank first,
-    /// until the next rank falls short of the best refined value by more
-    /// than twice the largest rank error seen.
+    /// skipping those whose rank falls short of the best refined value by
+    /// more than twice the largest rank error seen (but never a kink's).
     fn refine_track(
         &self,
         k: usize,
@@ -368,8 +380,9 @@ impl Maxima {
         };
         let (mut rank_error, mut slot): (f64, usize) = (0.0, NONE);
         for (i, c) in list.iter().enumerate() {
-            if i > 0 && c.rank + 2.0 * rank_error < best.value {
-                break;
+            // A kink's rank is its sample, a lower bound of its sides.
+            if i > 0 && !c.sample.kink && c.rank + 2.0 * rank_error < best.value {
+                continue;
             }
             let refined = self.refine(k, c, evaluate);
             rank_error = rank_error.max((refined.value - c.rank).abs());

@@ -20,15 +20,16 @@
 //! grows with every `sin² k_j x`, so it bounds the frozen frequency at all
 //! times.
 //!
-//! **Passes.** A run is a pass at the step `h` and a companion at `h/2`
-//! (for the adaptive pair: a sixteenth of the tolerance and half the step
-//! cap); each samples its steps at their ends ([`super::sampler`]), so the
-//! companion samples twice as densely as the run. When neither `solver.step` nor `solver.tolerance`
-//! is given, the first pass is at [`DEFAULT_STEP`] of `T_min` (less where
-//! stability or [`MIN_STEPS`] need), and a run whose estimate exceeds
-//! `solver.max_error` is refined by halving: its companion becomes the run
-//! and a new companion at half its step joins, so each refinement costs one
-//! pass. Refinement stops at the cost limits, [`MAX_STEPS`] steps or
+//! **Passes.** A run is an RKN4 pass at the step `h` and a more accurate
+//! companion ([`Plan::companion`]): the sixth-order solution of RKN6(4)6FM
+//! at the same `h` when nothing is damped (its equations `q'' = F(t, q)`
+//! have no velocity term), else RKN4 at `h/2`; for the adaptive pair, the
+//! pair at a sixteenth of the tolerance and half the step cap. When neither
+//! `solver.step` nor `solver.tolerance` is given, the first pass is at
+//! [`DEFAULT_STEP`] of `T_min` (less where stability or [`MIN_STEPS`]
+//! need), and a run whose estimate exceeds `solver.max_error` is refined by
+//! halving the step, reusing the set-up (modes, static lines, road), until
+//! it is within. Refinement stops at the cost limits, [`MAX_STEPS`] steps or
 //! [`MAX_WORK`] step-coordinates for a pass and its companion.
 
 use super::system::MultiAxleSystem;
@@ -245,7 +246,9 @@ impl Plan {
 
     /// `step` s as a fraction of `T_min`.
     pub fn fraction(&self, step: f64) -> f64 {
-        step / self.shortest_period
+        // To 12 digits: `0.1 T / T` reads 0.1, as the user would give it.
+        let exact = step / self.shortest_period;
+        format!("{exact:.11e}").parse().unwrap_or(exact)
     }
 
     fn unstable(&self, step: f64, h: f64) -> Error {

@@ -21,8 +21,11 @@
 //! scale (`docs/model.md` §8.3). It is first order: the added modes are
 //! driven by the retained model's forces, which the richer one changes by
 //! the estimate itself. The added modes are the harmonics up to
-//! `max(2 m_max, m_max + 2)` along the span with up to `2 n` modes each, or
-//! for the beam the next `max(N, 2)` harmonics.
+//! `max(2 m_max, m_max + 3)` along the span with up to `max(2n, n + 3)`
+//! modes each, or for the beam the next `max(N, 3)` harmonics. It measures
+//! the change to that richer set only: a modal series that converges
+//! slowly and not monotonically (a moment near a wheel that drops off an
+//! unenveloped joint) can move again beyond it.
 
 use super::crossing::Crossing;
 use crate::bridge::{LaneModes, ModeId};
@@ -30,10 +33,10 @@ use crate::config::{BridgeModel, Scenario};
 use rkn::oscillator::{LinearStep, Oscillator};
 
 /// The estimate's multiple of the probed change: it covers the first-order
-/// probe's neglect of the added modes' own effect on the forces, and the
-/// modes beyond the richer set, whose contributions fall off with their
-/// frequency.
-pub const SAFETY: f64 = 2.0;
+/// probe's neglect of the added modes' own effect on the forces and on the
+/// peaks' times (on random configs the probe caught as little as 0.48 of
+/// the change to the richer set; `tests/defaults.rs`).
+pub const SAFETY: f64 = 3.0;
 
 /// The modes the probe adds to `retained` (`docs/model.md` §8.3).
 pub fn probe_modes(scenario: &Scenario, retained: &[ModeId]) -> Vec<ModeId> {

@@ -285,7 +285,10 @@ mod tests {
             for _ in 0..steps {
                 state = step.advance(state, (f, f));
             }
-            assert!((state.0 - exact).abs() <= 1e-12 * exact, "{steps}: {state:?} {exact}");
+            assert!(
+                (state.0 - exact).abs() <= 1e-12 * exact,
+                "{steps}: {state:?} {exact}"
+            );
         }
     }
 
