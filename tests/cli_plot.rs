@@ -1208,3 +1208,47 @@ fn a_stats_figure_draws_its_columns_and_the_allowances() {
     let (lines, _) = lines_of(&alone);
     assert_eq!(lines.len(), 2 * (3 + 1));
 }
+
+/// Every shipped config with a vehicle is drawn from its config, as its
+/// run: each figure's first line is the run's total contact force, its
+/// extremes named as the run's summary gives them.
+#[test]
+fn every_shipped_vehicle_config_is_drawn() {
+    let folder = scratch("shipped");
+    let _ = std::fs::remove_dir_all(&folder);
+    let mut configs: Vec<String> = ["configs/vehicles", "configs/verification"]
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(dir).unwrap())
+        .map(|entry| entry.unwrap().path().display().to_string())
+        .filter(|path| path.ends_with(".toml"))
+        .collect();
+    configs.sort();
+    assert!(configs.len() >= 8, "{configs:?}");
+    let mut args = vec!["plot"];
+    args.extend(configs.iter().map(String::as_str));
+    args.extend(["-o", folder.to_str().unwrap()]);
+    let report = ok(&args);
+    assert_eq!(report.lines().count(), configs.len(), "{report}");
+    for config in &configs {
+        let stem = Path::new(config).file_stem().unwrap().to_str().unwrap();
+        let (lines, _) = lines_of(&folder.join(format!("{stem}.svg")));
+        assert!(lines.len() >= 2, "{config}: {} lines", lines.len());
+        let summary = json_doc("run", &[config.as_str()]);
+        let force = &summary["interaction_force"];
+        let title = &lines[0].title;
+        // The drawn peak is the recorded sample of the run's peak, read at
+        // a kink of a measured profile 1 nm inside the step that holds it
+        // (`road::Surface::at_within`): equal within the peak's estimate.
+        for key in ["max", "min"] {
+            let (value, error) = (
+                force[key].as_f64().unwrap(),
+                force[format!("{key}_error")].as_f64().unwrap(),
+            );
+            let drawn = titled(title, key).0;
+            assert!(
+                (drawn - value).abs() <= error,
+                "{config}: {key} {value} drawn {drawn}: {title}"
+            );
+        }
+    }
+}

@@ -82,26 +82,62 @@ fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
          [output]\npoints = [-0.45, 0.0, 0.45]\n[solver]\nm = [1]\nn = 5\n"
     );
     let config = write("fig11-as-vehicle.toml", &text);
-    let as_vehicle = json_doc("run", &[config.to_str().unwrap()]);
-    let as_load = json_doc("run", &[FIG11]);
-    // p11 from the modes' JSON (shortest round-trip digits) and from the
-    // solver agree to rounding, so the numbers to 1e-12 and their estimates,
-    // differences of nearly equal runs, to 1e-9.
-    for key in ["interaction_force", "points"] {
+    // As given, and on a damped bridge, a rough road and with unilateral
+    // contact, which the [load] takes as any vehicle does.
+    for extra in [
+        &[][..],
+        &["bridge.damping=0.02", "bridge.damping_model=\"rayleigh\""][..],
+        &["road.class=\"B\"", "road.envelope=0.24", "road.seed=3"][..],
+        &["solver.contact=\"unilateral\"", "load.speed_parameter=0.3"][..],
+    ] {
+        // The [load] form names the speed parameter under load.
+        let with = |config: &str, table: &str| {
+            let sets: Vec<String> = extra
+                .iter()
+                .flat_map(|set| ["--set".to_string(), set.replace("load.", table)])
+                .collect();
+            let mut args = vec![config];
+            args.extend(sets.iter().map(String::as_str));
+            json_doc("run", &args)
+        };
+        let as_vehicle = with(config.to_str().unwrap(), "vehicle.");
+        let as_load = with(FIG11, "load.");
+        assert_same_as_load(&as_vehicle, &as_load, &format!("{extra:?}"));
+    }
+}
+
+/// The vehicle form's summary against the `[load]` form's: p11 from the
+/// modes' JSON (shortest round-trip digits) and from the solver agree to
+/// rounding, so the numbers to 1e-12 and their estimates, differences of
+/// nearly equal runs, to 1e-9.
+fn assert_same_as_load(as_vehicle: &Value, as_load: &Value, what: &str) {
+    for key in ["interaction_force", "points", "axles"] {
         assert_same_numbers(
             &peaks_only(&as_vehicle[key]),
             &peaks_only(&as_load[key]),
             1e-12,
-            key,
+            &format!("{what} {key}"),
         );
-        assert_same_numbers(&as_vehicle[key], &as_load[key], 1e-9, key);
+        assert_same_numbers(
+            &as_vehicle[key],
+            &as_load[key],
+            1e-9,
+            &format!("{what} {key}"),
+        );
     }
-    assert_same_numbers(
-        &as_vehicle["error_estimate"],
-        &as_load["error_estimate"],
-        1e-9,
-        "error",
-    );
+    for key in [
+        "error_estimate",
+        "truncation_estimate",
+        "step_s",
+        "contact_lost",
+    ] {
+        assert_same_numbers(
+            &as_vehicle[key],
+            &as_load[key],
+            1e-9,
+            &format!("{what} {key}"),
+        );
+    }
 }
 
 /// The same fields with every `*_error` and `x_at_*` left out: the peaks'

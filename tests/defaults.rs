@@ -1,0 +1,351 @@
+//! At defaults the engine gets a right answer by itself. Over 300 random
+//! valid configs with neither `solver.step` nor `solver.tolerance` (the
+//! paper's load and the five presets, on plates and beams, damped or not,
+//! on level and rough roads, with linear or unilateral contact):
+//!
+//! - at least 98% exit 0, and every other names the cost limit that
+//!   stopped its refinement;
+//! - every exit-0 run agrees with a rerun at an eighth of its final step
+//!   within its estimate (and the rerun's), and within `solver.max_error`
+//!   of each peak's scale (`docs/model.md` §8);
+//! - 50 of them agree with a run on the richer mode set that
+//!   `truncation_estimate` measures the change to (§8.3: about twice the
+//!   harmonics and the modes per harmonic), run as a model of its own,
+//!   within `truncation_estimate` of each peak's scale and both
+//!   integration estimates.
+//!
+//! The configs come from a seeded generator: the same sample on every
+//! machine. `BRIDGEDYN_DEFAULTS_CASES` sets their number.
+
+mod common;
+
+use bridgedyn::Error;
+use bridgedyn::config::{self, Scenario};
+use bridgedyn::engine::{Crossing, select, setup};
+use bridgedyn::summary::{Context, Summary};
+use common::random::Random;
+
+const BEAM_AND_SLAB: &str = "[bridge]\nspan = 20.0\nwidth = 10.0\ndx = 6.13125e9\ndy = 6.13125e7\n\
+h = 2.4525e8\nrho = 882.9\n";
+const PRESETS: [&str; 5] = vehicle::presets::NAMES;
+
+/// One random valid config at defaults.
+fn random_case(r: &mut Random) -> Vec<String> {
+    let mut sets = Vec::new();
+    let model = if r.next().is_multiple_of(4) {
+        "beam"
+    } else {
+        "plate"
+    };
+    sets.push(format!("bridge.model=\"{model}\""));
+    if r.next().is_multiple_of(3) {
+        let span = r.uniform(8.0, 40.0);
+        sets.push(format!("bridge.span={span}"));
+        sets.push(format!("bridge.width={}", r.uniform(0.4, 0.8) * span));
+    }
+    let damping = *r.pick(&[0.0, 0.0, 0.01, 0.03]);
+    sets.push(format!("bridge.damping={damping}"));
+    if damping > 0.0 && r.next().is_multiple_of(2) {
+        sets.push("bridge.damping_model=\"rayleigh\"".into());
+    }
+    let harmonics = *r.pick(&["[1]", "[1, 2]", "[1, 3]", "[1, 2, 3]"]);
+    let n = 1 + r.next() % 5;
+    // A few leave the modes to the engine: the paper's load on the beam,
+    // where that is cheap (RKN4's step follows the top mode the engine
+    // takes; a jump in the road can take 27 harmonics and 16 s).
+    let chooses = model == "beam" && r.next().is_multiple_of(3);
+    if !chooses {
+        sets.push(format!("solver.m={harmonics}"));
+        sets.push(format!("solver.n={n}"));
+    }
+    sets.push(format!(
+        "output.points=[{}, {}]",
+        r.uniform(-0.45, 0.45),
+        r.uniform(-0.45, 0.45)
+    ));
+    if chooses || r.next().is_multiple_of(3) {
+        load_case(r, &mut sets);
+    } else {
+        vehicle_case(r, &mut sets);
+    }
+    sets
+}
+
+/// The paper's load: any lane, patch, α and δs.
+fn load_case(r: &mut Random, sets: &mut Vec<String>) {
+    let patch = *r.pick(&[0.01, 0.025, 0.05]);
+    sets.push(format!("load.patch={patch}"));
+    let reach = 0.5 - 2.0 * patch;
+    sets.push(format!("load.lane={}", r.uniform(-reach, reach)));
+    sets.push(format!("load.speed_parameter={}", r.log_uniform(0.02, 2.0)));
+    let delta1 = if r.next().is_multiple_of(5) {
+        0.0
+    } else {
+        r.uniform(0.1, 2.0)
+    };
+    sets.push(format!("load.frequency_ratio={delta1}"));
+    sets.push(format!("load.mass_ratio={}", r.log_uniform(0.02, 1.0)));
+    if delta1 > 0.0 {
+        sets.push(format!("load.initial_oscillation={}", r.uniform(-0.5, 0.5)));
+    }
+}
+
+/// A preset at any lane, speed and start, on a level or rough road, with
+/// linear or unilateral contact.
+fn vehicle_case(r: &mut Random, sets: &mut Vec<String>) {
+    sets.push(format!("vehicle.preset=\"{}\"", r.pick(&PRESETS)));
+    sets.push(format!("vehicle.lane={}", r.uniform(-0.25, 0.25)));
+    sets.push(format!("vehicle.speed={}", r.uniform(8.0, 35.0)));
+    sets.push(format!("vehicle.start={}", r.uniform(-8.0, 0.0)));
+    match r.next() % 4 {
+        0 => {}
+        1 => sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B", "C"]))),
+        2 => {
+            sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B"])));
+            sets.push("road.envelope=0.24".into());
+            sets.push(format!("road.seed={}", r.next() % 1000));
+        }
+        _ => {
+            let kind = r.pick(&["ramp", "cosine-bump", "joint", "step"]);
+            sets.push(format!(
+                "road.feature=[{{kind = \"{kind}\", position = {}, length = 0.5, height = {}}}]",
+                r.uniform(2.0, 15.0),
+                r.uniform(-0.01, 0.01)
+            ));
+            if r.next().is_multiple_of(2) {
+                sets.push("road.envelope=0.24".into());
+            }
+        }
+    }
+    if r.next().is_multiple_of(4) {
+        sets.push("solver.contact=\"unilateral\"".into());
+    }
+}
+
+fn scenario(sets: &[String]) -> Scenario {
+    config::parse(BEAM_AND_SLAB, "random.toml", sets).unwrap_or_else(|e| panic!("{sets:?}: {e}"))
+}
+
+/// The crossing of `s` at defaults: the crossing it settled on (its modes
+/// chosen, when `s` leaves them to the engine) and its summary.
+fn run(s: &Scenario) -> Result<(Crossing, Summary), Error> {
+    let (crossing, run) = select::run(setup::crossing(s)?, s, None)?;
+    let summary = Summary::new(&crossing, &run, context(s, run.truncation));
+    Ok((crossing, summary))
+}
+
+fn context(s: &Scenario, truncation: f64) -> Context {
+    Context {
+        title: None,
+        max_error: s.solver.max_error,
+        truncation,
+    }
+}
+
+/// `crossing` (the same modes) rerun at an eighth of `step`, a fraction of
+/// the shortest period: one pass, whose own error is some 4000 times
+/// smaller than the run's (RKN4 is of order 4).
+fn at_an_eighth(crossing: &Crossing, s: &Scenario, step: f64) -> Summary {
+    let run = crossing
+        .single_pass(step / 8.0)
+        .unwrap_or_else(|e| panic!("finer: {e}"));
+    Summary::new(crossing, &run, context(s, 0.0))
+}
+
+/// Every peak with its estimate and its scale (`docs/model.md` §8): a force
+/// on `max(|value|, 1)`, a point's deflection or moment on
+/// `max(|value|, |static extreme|, 0.1 × the largest static extreme of its
+/// kind over the points)`.
+fn peaks(s: &Summary) -> Vec<(String, f64, f64, f64)> {
+    let force = |v: f64| v.abs().max(1.0);
+    let f = &s.interaction_force;
+    let mut all = vec![
+        ("R max".to_string(), f.max, f.max_error, force(f.max)),
+        ("R min".to_string(), f.min, f.min_error, force(f.min)),
+    ];
+    for (j, a) in s.axles.iter().enumerate() {
+        if a.force_max.is_finite() {
+            all.push((
+                format!("axle {j} max"),
+                a.force_max,
+                a.force_max_error,
+                force(a.force_max),
+            ));
+            all.push((
+                format!("axle {j} min"),
+                a.force_min,
+                a.force_min_error,
+                force(a.force_min),
+            ));
+        }
+    }
+    let largest = |pick: fn(&bridgedyn::summary::PointSummary) -> f64| {
+        s.points.iter().map(|p| pick(p).abs()).fold(0.0, f64::max)
+    };
+    let (largest_d, largest_m) = (
+        largest(|p| p.static_deflection),
+        largest(|p| p.static_moment),
+    );
+    for p in &s.points {
+        let scale =
+            |v: f64, statics: f64, largest: f64| v.abs().max(statics.abs()).max(0.1 * largest);
+        for (name, v, e, statics, largest) in [
+            (
+                "W max",
+                p.deflection_max,
+                p.deflection_max_error,
+                p.static_deflection,
+                largest_d,
+            ),
+            (
+                "W min",
+                p.deflection_min,
+                p.deflection_min_error,
+                p.static_deflection,
+                largest_d,
+            ),
+            (
+                "M max",
+                p.moment_max,
+                p.moment_max_error,
+                p.static_moment,
+                largest_m,
+            ),
+            (
+                "M min",
+                p.moment_min,
+                p.moment_min_error,
+                p.static_moment,
+                largest_m,
+            ),
+        ] {
+            all.push((
+                format!("{name} at y/b = {}", p.y),
+                v,
+                e,
+                scale(v, statics, largest),
+            ));
+        }
+    }
+    all
+}
+
+/// `got` against `reference`: each peak within `allowed(got, reference)`
+/// (in units of its scale); the largest share of that used.
+fn compare(
+    got: &Summary,
+    reference: &Summary,
+    what: &str,
+    allowed: &dyn Fn(f64, f64, f64) -> f64,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for ((name, v, e, scale), (_, r, er, _)) in peaks(got).into_iter().zip(peaks(reference)) {
+        let difference = (v - r).abs();
+        let bound = allowed(e, er, scale);
+        assert!(
+            difference <= bound,
+            "{what}: {name}: {v} ± {e} against {r} ± {er}: off by {difference:e}, allowed {bound:e}"
+        );
+        if bound > 0.0 {
+            worst = worst.max(difference / bound);
+        }
+    }
+    worst
+}
+
+/// The richer model of the truncation estimate (`docs/model.md` §8.3): the
+/// harmonics `1..=max(2m, m + 3)` and `max(2n, n + 3)` modes per harmonic
+/// (a beam's `m + max(m, 3)`), run as a model of its own; `None` when its
+/// top mode would make it too costly for a test (RKN4's step follows the
+/// top mode).
+fn many_modes(s: &Scenario, result: &Summary) -> Option<Scenario> {
+    let mut rich = s.clone();
+    let top = result.harmonics.iter().copied().max().unwrap_or(1);
+    let n = result.modes_per_harmonic;
+    let beam = s.model == config::BridgeModel::Beam;
+    let harmonics = if beam {
+        top + top.max(3)
+    } else {
+        (2 * top).max(top + 3)
+    };
+    rich.solver.harmonics = (1..=harmonics).collect();
+    rich.solver.modes_per_harmonic = if beam { 1 } else { (2 * n).max(n + 3) };
+    rich.solver.modes_given = true;
+    rich.solver.max_error = 1.0;
+    let modes = rich.solver.harmonics.len() * rich.solver.modes_per_harmonic as usize;
+    (modes <= 120).then_some(rich)
+}
+
+#[test]
+fn defaults_give_a_right_answer_by_themselves() {
+    let cases: usize = std::env::var("BRIDGEDYN_DEFAULTS_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(300);
+    let mut r = Random(0xdef0_2026);
+    let (mut ok, mut limited, mut truncations) = (0, 0, 0);
+    let (mut worst_estimate, mut worst_bound, mut worst_truncation) = (0.0f64, 0.0f64, 0.0f64);
+    for case in 0..cases {
+        let started = std::time::Instant::now();
+        let sets = random_case(&mut r);
+        let s = scenario(&sets);
+        let (crossing, result) = match run(&s) {
+            Ok(outcome) => outcome,
+            Err(e @ (Error::RefinementStopped { .. } | Error::ModesStopped { .. })) => {
+                eprintln!("case {case}: stopped at a cost limit: {e}");
+                limited += 1;
+                continue;
+            }
+            Err(e) => panic!("case {case} {sets:?}: not a cost limit: {e}"),
+        };
+        ok += 1;
+        let step = result.step.expect("defaults take fixed steps");
+        let reference = at_an_eighth(&crossing, &s, step);
+        let what = format!("case {case} {sets:?}");
+        worst_estimate =
+            worst_estimate.max(compare(&result, &reference, &what, &|e, er, _| e + er));
+        let bound = s.solver.max_error;
+        worst_bound = worst_bound.max(compare(&result, &reference, &what, &|_, _, scale| {
+            bound * scale
+        }));
+        if truncations < 50
+            && let Some(rich) = many_modes(&s, &result)
+        {
+            match run(&rich) {
+                Ok((_, many)) => {
+                    let t = result.truncation_estimate;
+                    let share = compare(
+                        &result,
+                        &many,
+                        &format!("{what} many modes"),
+                        &|e, er, scale| t * scale + e + er,
+                    );
+                    worst_truncation = worst_truncation.max(share);
+                    truncations += 1;
+                }
+                // A mode of the richer set straddles a nodal line under a
+                // sprung wheel: the paper's coupling cannot run it.
+                Err(Error::NonReciprocal { .. }) => {}
+                Err(e) => panic!("{what} many modes: {e}"),
+            }
+        }
+        if std::env::var("BRIDGEDYN_DEFAULTS_VERBOSE").is_ok() {
+            eprintln!(
+                "case {case}: {:.2} s, {} modes, {sets:?}",
+                started.elapsed().as_secs_f64(),
+                result.modes
+            );
+        }
+    }
+    eprintln!(
+        "{ok} of {cases} exit 0 at defaults, {limited} stop at a cost limit; against an eighth of \
+         the step the largest difference is {worst_estimate:.2} of the estimates and \
+         {worst_bound:.2} of max_error; {truncations} against the richer modes, the \
+         largest {worst_truncation:.2} of truncation_estimate and the estimates"
+    );
+    assert!(ok * 100 >= 98 * cases, "{ok} of {cases} exit 0");
+    assert!(
+        truncations >= 50.min(cases / 6),
+        "{truncations} compared with many modes"
+    );
+}
