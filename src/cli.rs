@@ -29,9 +29,7 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
   [bridge] span a, width b (> 0); dx, dy (rigidities, > 0); h = d1 + 2 Dxy
            (> d1); d1 (default 0, below min(h, sqrt(dx dy))); rho (mass per
            area, > 0); model \"plate\" (default) or \"beam\"; damping: a
-           ratio of critical in [0, 1) (default 0; [load] needs 0, a
-           [vehicle] on a damped bridge takes the multi-axle crossing);
-           damping_model \"modal\" (default, every mode) or \"rayleigh\"
+           ratio of critical in [0, 1) (default 0); damping_model \"modal\" (default, every mode) or \"rayleigh\"
            (alpha M + beta K matched at the two lowest modes)
   [load]   lane c/b (default 0; |lane| + patch a/b <= 0.5); patch e/a
            (default 0.025, in [1e-100, 0.5)); the vehicle either as
@@ -44,19 +42,24 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
   [output] points: y/b at midspan, each in [-0.5, 0.5] (default
            [-0.45, 0, 0.45], at most 1000); max_samples: step samples in a
            run's MCAP (default 20000, 1 to 10000000)
-  [solver] m: harmonics (default [1], 1 to 500); n: modes per harmonic
-           (default 5, 1 to 200); series_tolerance (default 1e-10, (0, 1e-3]);
-           step: RKN4 step as a fraction of the shortest period of bridge,
-           vehicle and load passage (default 0.1, (0, 1]; refused when
+  [solver] m: harmonics (1 to 500) and n: modes per harmonic (1 to 200);
+           give neither and the engine picks modes until truncation_estimate
+           is within max_error/2 (from [1] and 5); give either (the other
+           defaults to [1] or 5) and they are the model, with a warning when
+           truncation_estimate exceeds max_error; series_tolerance (default
+           1e-10, (0, 1e-3]); step: RKN4 step as a fraction of the shortest
+           period of bridge, vehicle and load passage ((0, 1]; refused when
            h·omega exceeds 1 for the coupled system); or tolerance for the
-           adaptive RKN6(4) pair (Dormand-Prince 5(4) for a damped
-           multi-axle crossing; [1e-14, 1e-2]; a --set of either replaces
-           the other); max_error: the largest relative error estimate a run
-           may report (default 1e-3, (0, 1]); contact: \"linear\" (default:
-           the contact force may go negative, contact_lost flags it) or
-           \"unilateral\" (a wheel leaves the ground at zero force and lands
-           where its gap closes; each axle's flights in the summary, x over
-           a of the front axle, gaps in m; needs a [vehicle])
+           adaptive RKN6(4) pair (Dormand-Prince 5(4) when something is
+           damped; [1e-14, 1e-2]; a --set of either replaces the other);
+           give neither (the default) and the engine starts at step 0.1 and
+           halves it until every estimate is within max_error; max_error:
+           the largest relative error estimate a run may report, on each
+           peak's scale (default 1e-3, [1e-5, 1]); contact: \"linear\"
+           (default: the contact force may go negative, contact_lost flags
+           it) or \"unilateral\" (a wheel leaves the ground at zero force
+           and lands where its gap closes; each axle's flights in the
+           summary, x over a of the front axle, gaps in m)
   [sweep]  grid: KEY=SPEC strings used when no --grid is given
   [vehicle] (instead of [load]; SI units: kg, m, s, N) preset: one of
            \"sprung-mass\", \"quarter-car\", \"two-axle-truck\",
@@ -77,8 +80,7 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            (N/m, required with an unsprung mass), tyre_damping (default 0),
            anti_roll_stiffness (N m/rad, default 0); --set reaches an entry
            by index: vehicle.axle.1.track=1.8
-  [road]   (a [vehicle] on a road not level takes the multi-axle crossing;
-           [load] refuses one) class \"A\" to \"H\" (ISO 8608, Gd(n0)
+  [road]   (under [load] or [vehicle]) class \"A\" to \"H\" (ISO 8608, Gd(n0)
            at the class's geometric mean, n0 = 0.1 cycles/m) or psd Gd(n0)
            (m^3, > 0) or profile (CSV x,left[,right] in m, relative to the
            config's folder, covering the whole path); waviness w (default
@@ -114,7 +116,7 @@ pub enum Command {
     /// Static influence coefficients at the midspan output points.
     #[command(long_about = STATICS_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
     Statics(StaticsArgs),
-    /// One crossing of the sprung load: time histories and peak amplifications.
+    /// One crossing of a vehicle: time histories and peak amplifications.
     #[command(long_about = RUN_ABOUT, after_help = EXIT_CODES, after_long_help = concat_help())]
     Run(RunArgs),
     /// Amplification spectra: crossings over grids of config values.
@@ -265,10 +267,13 @@ distinct bridge, lane, patch and output points.
 r_max, r_min (R/(Mg)), axle_force_max, contact_lost, x_at_contact_lost,
 flights (times a wheel left the ground), deflection_max,
 deflection_min, moment_max, moment_min, static_deflection, static_moment,
-error_estimate, status and error. A null AF is an empty field. --json writes
+error_estimate, truncation_estimate, step_s (the final step, s; empty for
+the adaptive pair), refinements (how many times the engine halved it),
+status and error. A null AF is an empty field. --json writes
 every case; --mcap writes a /spectrum channel for Foxglove. Rows are written
-as cases finish, in case order. A case that fails (an error estimate above
-solver.max_error, an unstable step, an invalid value) is a row with status
+as cases finish, in case order. A case that fails (a cost limit that stops
+the engine's refinement, an estimate above solver.max_error at a given step
+or tolerance, an unstable given step, an invalid value) is a row with status
 = error and the message; the study goes on, and exits with that case's code.
 A progress bar is drawn on stderr when it is a terminal.
 
@@ -292,26 +297,30 @@ relative drift, and exits 1 if any value drifts beyond its tolerance.
 --bless rewrites the expected values with the values got, keeping the file's
 layout and comments.";
 
-const RUN_ABOUT: &str = "One crossing of the sprung load: time histories and peak amplifications.
+const RUN_ABOUT: &str = "One crossing of a vehicle: time histories and peak amplifications.
 
-The load (a sprung mass on a square patch, [load]) crosses the span along the
-lane from x = 0 to x = a; the plate starts at rest and the mass at
-z = delta3 M g / k with zero velocity. Give the vehicle either by the paper's
+The vehicle ([vehicle]: a preset or bodies and axles; or [load]: the paper's
+sprung mass on a square patch, run as a one-axle vehicle) crosses the span
+along its lane; the bridge starts at rest and the vehicle in static
+equilibrium (the paper's mass at z = delta3 M g / k, zero velocity). Give the [load] either by the paper's
 parameters, speed_parameter (alpha = vT/2a), frequency_ratio (delta1 =
 omega/p11, 0 for a constant force), mass_ratio (delta2 = M/(rho a b)) and
 initial_oscillation (delta3, default 0), or physically, mass, stiffness, speed
 and initial_displacement (default 0), in the config's units; g defaults to
 9.81. bridge.model = \"beam\" uses beam theory instead of the plate.
 
-By default the paper's scheme integrates: fixed RKN4 steps of solver.step
-(default 0.1) times the shortest period of the coupled system (bridge modes,
-vehicle, load passage); a step the coupled system makes unstable is refused
-(exit 3) with one suggested. solver.tolerance selects the adaptive RKN6(4)
-pair (for a damped multi-axle crossing, Dormand-Prince 5(4) in Nyström
-form). Peaks are found on the continuous solution. Every peak's integration
-error is estimated against a more accurate companion run; a run whose
-estimate exceeds solver.max_error (default 1e-3, relative) exits 3 naming
-the setting to change, and prints nothing else.
+By default the engine chooses its own discretisation: fixed RKN4 steps from a
+tenth of the shortest period of the coupled system (bridge modes, vehicle,
+load passage), halved until every peak's estimated error is within
+solver.max_error (default 1e-3, relative to the peak's scale); it exits 3
+only at a cost limit, naming it. A given solver.step (a fraction of that
+period) or solver.tolerance (the adaptive RKN6(4) pair) is honoured: a run
+whose estimate exceeds solver.max_error, or whose step the coupled system
+makes unstable, exits 3 with the exact --set to try, and prints nothing
+else. Peaks are found on the continuous solution; each has its integration
+error, estimated against a more accurate companion pass. With neither
+solver.m nor solver.n given, the engine also picks the modes, until the
+modal truncation_estimate is within max_error/2.
 
 It prints the peaks: R/(Mg) and, per output point, AFD and AFM (eqs. 18-19:
 responses over the signed static extremes under Mg) with the load positions

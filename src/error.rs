@@ -141,10 +141,10 @@ pub enum Error {
     },
 
     /// A run whose wheel leaves the ground a different number of times in
-    /// its companion at half the step (or a tighter tolerance).
+    /// its companion.
     #[error(
         "the {wheel} wheel of axle {axle} leaves the ground {run} time(s) in the run but \
-         {companion} time(s) in its companion at half the step: the flights are not resolved; \
+         {companion} time(s) in its more accurate companion: the flights are not resolved; \
          lower solver.step (or solver.tolerance), e.g. to half its value"
     )]
     FlightsDiffer {

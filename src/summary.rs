@@ -168,8 +168,9 @@ pub struct Summary {
     pub refinements: usize,
     /// Accepted steps of the reported run.
     pub steps: usize,
-    /// Accepted steps of its companion (at half the step, or a sixteenth
-    /// of the tolerance).
+    /// Accepted steps of its companion (RKN6(4)6FM at the same step, RKN4
+    /// at half of it when something is damped, or the adaptive pair at a
+    /// sixteenth of the tolerance).
     pub companion_steps: usize,
     /// The largest estimated integration error of any peak over its scale
     /// (`docs/model.md` §8).

@@ -194,7 +194,7 @@ fn integration(s: &Summary) -> String {
     match (s.step, s.step_s, s.tolerance) {
         (Some(step), Some(seconds), _) => format!(
             "{} step {} of the shortest period ({seconds:.3e} s; {} steps, {} refinements, \
-             checked against {} at half the step)",
+             checked against a companion of {} steps)",
             s.integrator,
             display_number(significant(step)),
             s.steps,

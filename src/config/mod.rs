@@ -183,7 +183,7 @@ pub enum Contact {
     #[default]
     Linear,
     /// A tyre pushes and never pulls: at zero force the wheel leaves the
-    /// deck, and it lands where the gap closes ([`crate::coupled::contact`]).
+    /// deck, and it lands where the gap closes ([`crate::engine::contact`]).
     Unilateral,
 }
 
