@@ -102,15 +102,18 @@ fn the_papers_sprung_mass_as_a_vehicle_gives_the_load_numbers() {
         };
         let as_vehicle = with(config.to_str().unwrap(), "vehicle.");
         let as_load = with(FIG11, "load.");
-        assert_same_as_load(&as_vehicle, &as_load, &format!("{extra:?}"));
+        // On a road the estimates' differences of nearly equal runs carry
+        // more rounding than on the level deck.
+        let estimates = if extra.is_empty() { 1e-9 } else { 1e-6 };
+        assert_same_as_load(&as_vehicle, &as_load, estimates, &format!("{extra:?}"));
     }
 }
 
 /// The vehicle form's summary against the `[load]` form's: p11 from the
 /// modes' JSON (shortest round-trip digits) and from the solver agree to
 /// rounding, so the numbers to 1e-12 and their estimates, differences of
-/// nearly equal runs, to 1e-9.
-fn assert_same_as_load(as_vehicle: &Value, as_load: &Value, what: &str) {
+/// nearly equal runs, to `estimates`.
+fn assert_same_as_load(as_vehicle: &Value, as_load: &Value, estimates: f64, what: &str) {
     for key in ["interaction_force", "points", "axles"] {
         assert_same_numbers(
             &peaks_only(&as_vehicle[key]),
@@ -121,7 +124,7 @@ fn assert_same_as_load(as_vehicle: &Value, as_load: &Value, what: &str) {
         assert_same_numbers(
             &as_vehicle[key],
             &as_load[key],
-            1e-9,
+            estimates,
             &format!("{what} {key}"),
         );
     }
@@ -134,7 +137,7 @@ fn assert_same_as_load(as_vehicle: &Value, as_load: &Value, what: &str) {
         assert_same_numbers(
             &as_vehicle[key],
             &as_load[key],
-            1e-9,
+            estimates,
             &format!("{what} {key}"),
         );
     }
