@@ -160,7 +160,7 @@ impl Tally {
             eprintln!(
                 "warning: in {} of {total} cases a contact force becomes negative \
                  (contact_lost = true in the CSV), which the linear contact model ignores; \
-                 solver.contact = \"unilateral\" lets the wheel fly (with a [vehicle])",
+                 solver.contact = \"unilateral\" lets the wheel fly",
                 self.contact_lost
             );
         }

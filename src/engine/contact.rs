@@ -216,41 +216,84 @@ impl Contacts {
     }
 }
 
-/// The difference of each of `run`'s flights from the same flight of
-/// `companion` (the wheel's k-th in both): the larger of its lift-off's and
-/// landing's, s. When a wheel's flights differ in number, that wheel and
-/// both counts.
-pub fn compare(
-    run: &[Flight],
-    companion: &[Flight],
-    wheels: usize,
-) -> Result<Vec<f64>, (usize, usize, usize)> {
-    let of = |flights: &[Flight], w: usize| -> Vec<Flight> {
-        flights.iter().filter(|f| f.wheel == w).copied().collect()
-    };
+/// How `run`'s flights compare with `companion`'s, wheel by wheel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightComparison {
+    /// Each of `run`'s flights: its difference from the companion's same
+    /// flight, the larger of its lift-off's and landing's, s; for a graze
+    /// the other pass does not have, its duration.
+    pub errors: Vec<f64>,
+    /// The longest graze only the companion has, s (0 if none).
+    pub missed: f64,
+    /// A wheel whose flights differ in number, with both counts.
+    pub counts_differ: Option<(usize, usize, usize)>,
+}
+
+/// `run`'s flights against `companion`'s. Where a wheel's counts agree its
+/// k-th flights pair; where they differ, flights pair by overlapping in
+/// time and the rest are grazes one pass resolved and the other did not:
+/// a graze's presence is uncertain by its duration, which the caller
+/// judges as a time error (`docs/model.md` §12.2).
+pub fn compare(run: &[Flight], companion: &[Flight], wheels: usize) -> FlightComparison {
+    let mut errors = vec![0.0; run.len()];
+    let (mut missed, mut counts_differ) = (0.0f64, None);
     for w in 0..wheels {
-        let (a, b) = (of(run, w).len(), of(companion, w).len());
-        if a != b {
-            return Err((w, a, b));
+        let index = |flights: &[Flight]| -> Vec<usize> {
+            (0..flights.len()).filter(|&i| flights[i].wheel == w).collect()
+        };
+        let (a, b) = (index(run), index(companion));
+        if a.len() != b.len() && counts_differ.is_none() {
+            counts_differ = Some((w, a.len(), b.len()));
+        }
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() || j < b.len() {
+            match (a.get(i).map(|&k| run[k]), b.get(j).map(|&k| companion[k])) {
+                (Some(f), Some(g)) if a.len() == b.len() || overlap(&f, &g) => {
+                    errors[a[i]] = difference(&f, &g);
+                    (i, j) = (i + 1, j + 1);
+                }
+                (Some(f), Some(g)) if ends(&f) < ends(&g) => {
+                    errors[a[i]] = duration(&f);
+                    i += 1;
+                }
+                (Some(f), None) => {
+                    errors[a[i]] = duration(&f);
+                    i += 1;
+                }
+                (_, Some(g)) => {
+                    missed = missed.max(duration(&g));
+                    j += 1;
+                }
+                (None, None) => unreachable!("the loop runs while either has flights"),
+            }
         }
     }
-    Ok(run
-        .iter()
-        .map(|f| {
-            let k = run[..]
-                .iter()
-                .take_while(|g| !std::ptr::eq(*g, f))
-                .filter(|g| g.wheel == f.wheel)
-                .count();
-            let other = of(companion, f.wheel)[k];
-            let end = match (f.end, other.end) {
-                (Some(a), Some(b)) => (a - b).abs(),
-                (None, None) => 0.0,
-                _ => f64::INFINITY,
-            };
-            (f.start - other.start).abs().max(end)
-        })
-        .collect())
+    FlightComparison {
+        errors,
+        missed,
+        counts_differ,
+    }
+}
+
+fn ends(f: &Flight) -> f64 {
+    f.end.unwrap_or(f64::INFINITY)
+}
+
+fn duration(f: &Flight) -> f64 {
+    ends(f) - f.start
+}
+
+fn overlap(f: &Flight, g: &Flight) -> bool {
+    f.start <= ends(g) && g.start <= ends(f)
+}
+
+fn difference(f: &Flight, g: &Flight) -> f64 {
+    let end = match (f.end, g.end) {
+        (Some(a), Some(b)) => (a - b).abs(),
+        (None, None) => 0.0,
+        _ => f64::INFINITY,
+    };
+    (f.start - g.start).abs().max(end)
 }
 
 /// The root of `f` in `[lo, hi]`, where `f(lo) >= 0 > f(hi)`, to within
@@ -294,6 +337,44 @@ pub fn locate(mut f: impl FnMut(f64) -> f64, (mut lo, mut hi): (f64, f64), toler
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn flight(wheel: usize, start: f64, end: f64) -> Flight {
+        Flight {
+            wheel,
+            start,
+            end: Some(end),
+            max_gap: 0.0,
+        }
+    }
+
+    #[test]
+    fn flights_pair_by_order_or_by_overlap_and_grazes_count_their_duration() {
+        // Equal counts: the k-th flights pair.
+        let run = [flight(0, 1.0, 2.0), flight(1, 3.0, 3.5)];
+        let companion = [flight(0, 1.1, 1.9), flight(1, 3.0, 3.75)];
+        let c = compare(&run, &companion, 2);
+        assert_eq!(c.errors, vec![0.10000000000000009, 0.25]);
+        assert_eq!((c.missed, c.counts_differ), (0.0, None));
+        // Counts that differ: the run has a graze of 1 ms the companion
+        // lacks, the companion two (2 ms and 0.5 ms) the run lacks.
+        let run = [flight(0, 1.0, 2.0), flight(0, 2.5, 2.501), flight(0, 4.0, 5.0)];
+        let companion = [
+            flight(0, 1.0, 2.0),
+            flight(0, 4.0, 5.5),
+            flight(0, 6.0, 6.002),
+            flight(0, 7.0, 7.0005),
+        ];
+        let c = compare(&run, &companion, 1);
+        assert_eq!(c.errors[0], 0.0);
+        assert!((c.errors[1] - 0.001).abs() < 1e-12, "{:?}", c.errors);
+        assert_eq!(c.errors[2], 0.5);
+        assert!((c.missed - 0.002).abs() < 1e-12, "{}", c.missed);
+        assert_eq!(c.counts_differ, Some((0, 3, 4)));
+        // Equal counts pair by order, however far apart.
+        let c = compare(&run, &companion[..3], 1);
+        assert!((c.errors[1] - 2.999).abs() < 1e-12, "{:?}", c.errors);
+        assert_eq!(c.missed, 0.0);
+    }
 
     #[test]
     fn locate_finds_a_root_to_its_tolerance() {

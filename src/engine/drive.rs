@@ -88,9 +88,9 @@ pub fn integrate_crossing<const S: usize>(
             if let Some(restart) = observer.take_restart() {
                 switches += 1;
                 if switches > MAX_SWITCHES {
-                    return Err(RknError::TooManySteps {
+                    return Err(RknError::TooManyRestarts {
                         t: restart.t,
-                        max_steps: accepted,
+                        restarts: MAX_SWITCHES,
                     });
                 }
                 (q, v, start) = (restart.q, restart.v, restart.t);

@@ -48,6 +48,9 @@ pub struct Estimate {
     pub scales: Vec<f64>,
     /// The run's flights, each with the estimated error of its times, s.
     pub flights: Vec<(Flight, f64)>,
+    /// The longest graze the companion resolved and the run did not, s,
+    /// times [`SAFETY`]: the run's flights are uncertain by it.
+    pub missed_graze: f64,
     /// A wheel whose flights differ in number between the run and its
     /// companion: the wheel, and both counts.
     pub flights_differ: Option<(usize, usize, usize)>,
@@ -83,25 +86,19 @@ impl Estimate {
             })
             .collect();
         let wheels = crossing.system.wheels.len();
-        let (flights, flights_differ) = match compare(&run.flights, &companion.flights, wheels) {
-            Ok(errors) => (
-                run.flights
-                    .iter()
-                    .copied()
-                    .zip(errors.into_iter().map(|e| SAFETY * e))
-                    .collect(),
-                None,
-            ),
-            Err(differ) => (
-                run.flights.iter().map(|&f| (f, 0.0)).collect(),
-                Some(differ),
-            ),
-        };
+        let comparison = compare(&run.flights, &companion.flights, wheels);
+        let flights = run
+            .flights
+            .iter()
+            .copied()
+            .zip(comparison.errors.iter().map(|e| SAFETY * e))
+            .collect();
         let mut estimate = Self {
             errors,
             scales,
             flights,
-            flights_differ,
+            missed_graze: SAFETY * comparison.missed,
+            flights_differ: comparison.counts_differ,
             relative: 0.0,
             worst: String::new(),
         };
@@ -141,6 +138,11 @@ impl Estimate {
                 );
             }
         }
+        let missed = self.missed_graze * per_span;
+        if missed > largest {
+            largest = missed;
+            self.worst = "a graze of a wheel only the companion resolved (x/a)".into();
+        }
         self.relative = if largest.is_nan() {
             f64::INFINITY
         } else {
@@ -150,7 +152,7 @@ impl Estimate {
 
     /// Whether the run is within `max_error`, its flights resolved.
     pub fn holds(&self, max_error: f64) -> bool {
-        self.relative <= max_error && self.flights_differ.is_none()
+        self.relative <= max_error
     }
 }
 

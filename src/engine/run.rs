@@ -384,11 +384,7 @@ impl Crossing {
         step: f64,
         limit: CostLimit,
     ) -> Error {
-        let estimate = if outcome.estimate.flights_differ.is_some() {
-            f64::INFINITY
-        } else {
-            outcome.estimate.relative
-        };
+        let estimate = outcome.estimate.relative;
         let raise = if estimate.is_finite() {
             format!(
                 "raise the bound, --set solver.max_error={}",

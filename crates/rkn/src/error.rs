@@ -15,6 +15,14 @@ pub enum RknError {
     #[error("more than {max_steps} steps before t = {t}")]
     TooManySteps { t: f64, max_steps: usize },
 
+    /// More restarts than allowed: a caller that restarts the integration
+    /// at events (a wheel's contact switches) met too many of them.
+    #[error(
+        "more than {restarts} restarts at events before t = {t}: an event recurs at once \
+         each time (a wheel that lands and lifts off again chatters)"
+    )]
+    TooManyRestarts { t: f64, restarts: usize },
+
     /// Inputs that cannot be integrated.
     #[error("invalid integration input: {reason}")]
     InvalidInput { reason: &'static str },
