@@ -442,3 +442,43 @@ fn contact_settings_that_cannot_run_are_refused_by_name() {
         );
     }
 }
+
+/// A crossing that never leaves the road has one truncation estimate
+/// whichever contact it runs under: the unilateral run's full shifted pass
+/// agrees with the linear run's perturbation pass. (The shifted pass once
+/// refined a moment's peak on a dense output extrapolated past its step,
+/// and reported 1.2e5.)
+#[test]
+fn a_crossing_that_stays_on_the_road_truncates_alike_under_both_contacts() {
+    let args = |contact: &str| {
+        vec![
+            "configs/vehicles/tractor-semitrailer.toml".to_string(),
+            "--set".into(),
+            "road.envelope=0.24".into(),
+            "--set".into(),
+            "vehicle.start=-20".into(),
+            "--set".into(),
+            "output.points=[0.0]".into(),
+            "--set".into(),
+            "road.class=\"C\"".into(),
+            "--set".into(),
+            "vehicle.speed=25".into(),
+            "--set".into(),
+            "road.seed=71".into(),
+            "--set".into(),
+            format!("solver.contact=\"{contact}\""),
+        ]
+    };
+    let run = |contact: &str| {
+        let args = args(contact);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        common::json_doc("run", &args)
+    };
+    let (linear, unilateral) = (run("linear"), run("unilateral"));
+    assert_eq!(unilateral["flights"].as_u64(), Some(0));
+    let (a, b) = (
+        linear["truncation_estimate"].as_f64().unwrap(),
+        unilateral["truncation_estimate"].as_f64().unwrap(),
+    );
+    assert!(b <= 1.5 * a && a <= 1.5 * b, "linear {a}, unilateral {b}");
+}

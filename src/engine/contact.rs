@@ -239,7 +239,9 @@ pub fn compare(run: &[Flight], companion: &[Flight], wheels: usize) -> FlightCom
     let (mut missed, mut counts_differ) = (0.0f64, None);
     for w in 0..wheels {
         let index = |flights: &[Flight]| -> Vec<usize> {
-            (0..flights.len()).filter(|&i| flights[i].wheel == w).collect()
+            (0..flights.len())
+                .filter(|&i| flights[i].wheel == w)
+                .collect()
         };
         let (a, b) = (index(run), index(companion));
         if a.len() != b.len() && counts_differ.is_none() {
@@ -357,7 +359,11 @@ mod tests {
         assert_eq!((c.missed, c.counts_differ), (0.0, None));
         // Counts that differ: the run has a graze of 1 ms the companion
         // lacks, the companion two (2 ms and 0.5 ms) the run lacks.
-        let run = [flight(0, 1.0, 2.0), flight(0, 2.5, 2.501), flight(0, 4.0, 5.0)];
+        let run = [
+            flight(0, 1.0, 2.0),
+            flight(0, 2.5, 2.501),
+            flight(0, 4.0, 5.0),
+        ];
         let companion = [
             flight(0, 1.0, 2.0),
             flight(0, 4.0, 5.5),

@@ -97,6 +97,10 @@ impl StoredStep {
     fn t0(&self) -> f64 {
         self.data[0]
     }
+
+    fn t1(&self) -> f64 {
+        self.data[1]
+    }
 }
 
 /// The steps a sample can see: the one being sampled and the one before
@@ -394,6 +398,18 @@ impl Maxima {
         (best, slot)
     }
 
+    /// The time candidate `c`'s stored steps cover.
+    fn covered(&self, c: &Candidate) -> (f64, f64) {
+        let [earlier, later] = c.slots;
+        let later = &self.pool.steps[later];
+        let start = if earlier == NONE {
+            later.t0()
+        } else {
+            self.pool.steps[earlier].t0()
+        };
+        (start, later.t1())
+    }
+
     /// The stored step of candidate `c` that holds `t`.
     fn slot_at(&self, c: &Candidate, t: f64) -> usize {
         match c.slots {
@@ -409,12 +425,19 @@ impl Maxima {
         c: &Candidate,
         evaluate: &mut dyn FnMut(usize, f64, &StoredStep) -> f64,
     ) -> Maximum {
-        let mut f = |t: f64| evaluate(k, t, &self.pool.steps[self.slot_at(c, t)]);
+        // Never outside the stored steps: a dense output extrapolated past
+        // its step is no value of the solution.
+        let covered = self.covered(c);
+        let mut f = |t: f64| {
+            let step = &self.pool.steps[self.slot_at(c, t)];
+            evaluate(k, t.clamp(step.t0(), step.t1()), step)
+        };
         let (t, v) = (c.sample.t, c.sample.v);
+        let (lo, hi) = (c.lo.max(covered.0), c.hi.min(covered.1));
         let sides: &[(f64, f64)] = if c.sample.kink {
-            &[(c.lo, t), (t, c.hi)]
+            &[(lo, t), (t, hi)]
         } else {
-            &[(c.lo, c.hi)]
+            &[(lo, hi)]
         };
         let mut best = Maximum { value: v, t };
         for (side, &(lo, hi)) in sides.iter().enumerate() {
