@@ -30,7 +30,7 @@
 use super::crossing::Crossing;
 use crate::bridge::{LaneModes, ModeId};
 use crate::config::{BridgeModel, Scenario};
-use rkn::oscillator::{LinearStep, Oscillator};
+use rkn::oscillator::Oscillator;
 
 /// The estimate's multiple of the probed change: it covers the first-order
 /// probe's neglect of the added modes' own effect on the forces and on the
@@ -182,10 +182,17 @@ impl Probe {
                     .collect()
             })
             .collect();
-        for j in 0..modes.len() {
-            let h = trig.harmonic(modes.wavenumber[j]);
-            let response = respond(crossing, (modes, zeta, j, h), &trig, &forces, &history.t);
-            probe.importance[j] = probe.add_mode(crossing, (modes, j, h), &trig, &response, scales);
+        let harmonics: Vec<usize> = modes.wavenumber.iter().map(|&k| trig.harmonic(k)).collect();
+        let responses = respond(
+            crossing,
+            (modes, zeta, &harmonics),
+            &trig,
+            &forces,
+            &history.t,
+        );
+        for (j, response) in responses.iter().enumerate() {
+            let mode = (modes, j, harmonics[j]);
+            probe.importance[j] = probe.add_mode(crossing, mode, &trig, response, scales);
         }
         probe
     }
@@ -292,50 +299,173 @@ impl Probe {
     }
 }
 
-/// Mode `j` driven from rest by `forces` (`[wheel][sample]`) at `times`,
-/// exactly for a forcing linear between samples.
+/// Every added mode driven from rest by `forces` (`[wheel][sample]`) at
+/// `times`, exactly for a forcing linear between samples. The modes are
+/// advanced together, sample by sample, each step a real 2×2 map of
+/// `(Φ, Φ')` and the forcing's ends ([`Propagators`]): independent
+/// multiply-adds across the modes rather than one mode's chain of
+/// dependent ones.
 fn respond(
     crossing: &Crossing,
-    (modes, zeta, j, h): (&LaneModes, &[f64], usize, usize),
+    (modes, zeta, harmonics): (&LaneModes, &[f64], &[usize]),
     trig: &WheelTrig,
     forces: &[Vec<f64>],
     times: &[f64],
-) -> ModeResponse {
-    let samples = times.len();
-    let mut forcing = vec![0.0; samples];
-    for (w, force) in forces.iter().enumerate() {
-        let load = modes.load[crossing.lane_of_wheel[w]][j] / modes.modal_mass[j];
-        let (sines, _) = trig.column(w, h);
-        for ((g, f), sin) in forcing.iter_mut().zip(force).zip(sines) {
-            *g += load * sin * f;
+) -> Vec<ModeResponse> {
+    let (count, samples) = (modes.len(), times.len());
+    let forcing = modal_forcing(crossing, (modes, harmonics), trig, forces, samples);
+    let oscillators: Vec<Oscillator> = (0..count)
+        .map(|j| Oscillator {
+            frequency: modes.omega[j],
+            damping: zeta[j],
+        })
+        .collect();
+    let mut cache = PropagatorCache::default();
+    // `[sample][mode]`, as the modes advance together.
+    let (mut phi, mut rate) = (vec![0.0; samples * count], vec![0.0; samples * count]);
+    for s in 1..samples {
+        let (done, next) = phi.split_at_mut(s * count);
+        let (done_rate, next_rate) = rate.split_at_mut(s * count);
+        let (x0, v0) = (&done[(s - 1) * count..], &done_rate[(s - 1) * count..]);
+        let (x1, v1) = (&mut next[..count], &mut next_rate[..count]);
+        let dt = times[s] - times[s - 1];
+        if dt <= 0.0 {
+            // A jump of the force: the state carries over.
+            x1.copy_from_slice(x0);
+            v1.copy_from_slice(v0);
+            continue;
         }
+        let f = (
+            &forcing[(s - 1) * count..s * count],
+            &forcing[s * count..(s + 1) * count],
+        );
+        cache.get(&oscillators, dt).advance((x0, v0), f, (x1, v1));
     }
-    let oscillator = Oscillator {
-        frequency: modes.omega[j],
-        damping: zeta[j],
-    };
-    let p2 = modes.omega[j] * modes.omega[j];
-    let mut response = ModeResponse {
-        phi: vec![0.0; samples],
-        rate: vec![0.0; samples],
-        dynamic: vec![0.0; samples],
-    };
-    let (mut state, mut step): ((f64, f64), Option<LinearStep>) = ((0.0, 0.0), None);
-    for s in 0..samples {
-        if s > 0 {
-            let dt = times[s] - times[s - 1];
-            if dt > 0.0 {
-                let reuse = step.filter(|p| (p.length() - dt).abs() <= 1e-14 * dt);
-                let propagator = reuse.unwrap_or_else(|| oscillator.step(dt));
-                state = propagator.advance(state, (forcing[s - 1], forcing[s]));
-                step = Some(propagator);
+    (0..count)
+        .map(|j| {
+            let p2 = modes.omega[j] * modes.omega[j];
+            let column = |a: &[f64]| (0..samples).map(|s| a[s * count + j]).collect::<Vec<_>>();
+            let phi_j = column(&phi);
+            let dynamic = (0..samples)
+                .map(|s| phi_j[s] - forcing[s * count + j] / p2)
+                .collect();
+            ModeResponse {
+                rate: column(&rate),
+                phi: phi_j,
+                dynamic,
+            }
+        })
+        .collect()
+}
+
+/// `g_j = Σ_w (L_jw / M_j) sin(k_j x_w) F_w` at every sample, `[sample][mode]`.
+fn modal_forcing(
+    crossing: &Crossing,
+    (modes, harmonics): (&LaneModes, &[usize]),
+    trig: &WheelTrig,
+    forces: &[Vec<f64>],
+    samples: usize,
+) -> Vec<f64> {
+    let count = modes.len();
+    let mut forcing = vec![0.0; samples * count];
+    let mut own = vec![0.0; samples];
+    for (j, &h) in harmonics.iter().enumerate() {
+        own.fill(0.0);
+        for (w, force) in forces.iter().enumerate() {
+            let load = modes.load[crossing.lane_of_wheel[w]][j] / modes.modal_mass[j];
+            let (sines, _) = trig.column(w, h);
+            for ((g, f), sin) in own.iter_mut().zip(force).zip(sines) {
+                *g += load * sin * f;
             }
         }
-        response.phi[s] = state.0;
-        response.rate[s] = state.1;
-        response.dynamic[s] = state.0 - forcing[s] / p2;
+        for (s, g) in own.iter().enumerate() {
+            forcing[s * count + j] = *g;
+        }
     }
-    response
+    forcing
+}
+
+/// One step's exact map for every mode:
+/// `(Φ, Φ')₁ = A (Φ, Φ')₀ + B (g₀, g₁)`, the columns of `A` and `B` read
+/// off [`rkn::oscillator::LinearStep::advance`] (linear in the state and the forcing), one
+/// array per entry across the modes.
+struct Propagators {
+    length: f64,
+    a: [Vec<f64>; 4],
+    b: [Vec<f64>; 4],
+}
+
+impl Propagators {
+    fn new(oscillators: &[Oscillator], length: f64) -> Self {
+        let mut a: [Vec<f64>; 4] = Default::default();
+        let mut b: [Vec<f64>; 4] = Default::default();
+        for oscillator in oscillators {
+            let step = oscillator.step(length);
+            let columns = [
+                step.advance((1.0, 0.0), (0.0, 0.0)),
+                step.advance((0.0, 1.0), (0.0, 0.0)),
+                step.advance((0.0, 0.0), (1.0, 0.0)),
+                step.advance((0.0, 0.0), (0.0, 1.0)),
+            ];
+            for (k, (x, v)) in columns[..2].iter().enumerate() {
+                a[k].push(*x);
+                a[k + 2].push(*v);
+            }
+            for (k, (x, v)) in columns[2..].iter().enumerate() {
+                b[k].push(*x);
+                b[k + 2].push(*v);
+            }
+        }
+        Self { length, a, b }
+    }
+
+    /// Every mode's state after the step, from `(x0, v0)` under the
+    /// forcing's ends `f`.
+    fn advance(
+        &self,
+        (x0, v0): (&[f64], &[f64]),
+        (f0, f1): (&[f64], &[f64]),
+        (x1, v1): (&mut [f64], &mut [f64]),
+    ) {
+        let [axx, axv, avx, avv] = &self.a;
+        let [bx0, bx1, bv0, bv1] = &self.b;
+        for j in 0..x1.len() {
+            let (x, v, g0, g1) = (x0[j], v0[j], f0[j], f1[j]);
+            x1[j] = axx[j] * x + axv[j] * v + bx0[j] * g0 + bx1[j] * g1;
+            v1[j] = avx[j] * x + avv[j] * v + bv0[j] * g0 + bv1[j] * g1;
+        }
+    }
+}
+
+/// The propagators of the few step lengths a history has (its regular
+/// spacing and the pieces breakpoints cut), each made once.
+#[derive(Default)]
+struct PropagatorCache {
+    made: Vec<Propagators>,
+    last: usize,
+}
+
+impl PropagatorCache {
+    /// Kept at most: a history with more distinct lengths makes the rest
+    /// anew.
+    const KEPT: usize = 16;
+
+    fn get(&mut self, oscillators: &[Oscillator], dt: f64) -> &Propagators {
+        let same = |p: &Propagators| (p.length - dt).abs() <= 1e-14 * dt;
+        if !self.made.get(self.last).is_some_and(same) {
+            self.last = match self.made.iter().position(same) {
+                Some(k) => k,
+                None => {
+                    if self.made.len() == Self::KEPT {
+                        self.made.pop();
+                    }
+                    self.made.push(Propagators::new(oscillators, dt));
+                    self.made.len() - 1
+                }
+            };
+        }
+        &self.made[self.last]
+    }
 }
 
 /// `(sin k x_w, cos k x_w)` of every wheel on the deck at every sample, for
