@@ -482,3 +482,81 @@ fn a_crossing_that_stays_on_the_road_truncates_alike_under_both_contacts() {
     );
     assert!(b <= 1.5 * a && a <= 1.5 * b, "linear {a}, unilateral {b}");
 }
+
+/// The tractor-semitrailer on class D at 15 m/s (seed 29), where its rear
+/// wheel grazes the ground at 2.6237 s with force and gap both nearly zero.
+/// The dense output's positions (the gap) and velocities (the force) then
+/// disagree by their interpolation error: the gap closes while the force
+/// pulls, and a wheel that landed there lifted off again at once, more
+/// than 100,000 times. It now flies on to a landing that does not pull:
+/// the crossing exits 0 at defaults, and every peak is within its
+/// estimate of a run at an eighth of its step.
+#[test]
+fn a_wheel_grazing_with_force_and_gap_at_odds_lands_once() {
+    let set: Vec<String> = [
+        "road.envelope=0.24",
+        "vehicle.start=-20",
+        "output.points=[0.0]",
+        "solver.contact=\"unilateral\"",
+        "road.class=\"D\"",
+        "vehicle.speed=15",
+        "road.seed=29",
+    ]
+    .map(String::from)
+    .to_vec();
+    let config = "configs/vehicles/tractor-semitrailer.toml";
+    let run = json_doc("run", &args(config, &set));
+    let mut finer = set.clone();
+    finer.push(format!("solver.step={:?}", number(&run["step"]) / 8.0));
+    finer.push("solver.max_error=1".into());
+    let reference = json_doc("run", &args(config, &finer));
+    assert!(number(&run["flights"]) >= 1.0);
+    let mut compared = 0;
+    let mut within = |a: &Value, b: &Value, key: &str| {
+        let (x, y) = (number(&a[key]), number(&b[key]));
+        let bound = number(&a[format!("{key}_error")]) + number(&b[format!("{key}_error")]);
+        assert!(
+            (x - y).abs() <= bound,
+            "{key}: {x} against {y}, estimated {bound:e}"
+        );
+        compared += 1;
+    };
+    for (a, b) in run["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(reference["points"].as_array().unwrap())
+    {
+        for key in [
+            "afd_max",
+            "afm_max",
+            "deflection_max",
+            "deflection_min",
+            "moment_max",
+            "moment_min",
+        ] {
+            within(a, b, key);
+        }
+    }
+    for (a, b) in run["axles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(reference["axles"].as_array().unwrap())
+    {
+        for key in ["force_max", "force_min"] {
+            within(a, b, key);
+        }
+    }
+    within(
+        &run["interaction_force"],
+        &reference["interaction_force"],
+        "max",
+    );
+    within(
+        &run["interaction_force"],
+        &reference["interaction_force"],
+        "min",
+    );
+    assert_eq!(compared, 6 + 10 + 2);
+}

@@ -152,6 +152,12 @@ impl Contacts {
         value < -HYSTERESIS * scale
     }
 
+    /// Whether `force` on wheel `w` pulls on the ground by more than
+    /// [`HYSTERESIS`] of its static load.
+    pub fn pulls(&self, w: usize, force: f64) -> bool {
+        force < -HYSTERESIS * self.scales[w].0
+    }
+
     /// `γ_w = s(t) − δ_w` of a flying wheel (0 on the ground).
     pub fn gap(&self, w: usize, t: f64, compression: f64) -> f64 {
         match self.states[w] {

@@ -303,6 +303,9 @@ impl Sampler {
                 continue;
             }
             let at = self.locate_switch(crossing, step, &span, w, (lo, hi));
+            if flies && self.lands_pulling(crossing, step, &span, w, at) {
+                continue;
+            }
             if earliest.is_none_or(|(t, _)| at < t) {
                 earliest = Some((at, w));
             }
@@ -337,6 +340,28 @@ impl Sampler {
             return bracket.0;
         }
         locate(value, bracket, LOCATION * system.end_time())
+    }
+
+    /// Whether flying wheel `w`, landing at `t`, would pull on the ground
+    /// at once. Then the gap's closing (read from the dense output's
+    /// positions) and the force (from its velocities) disagree by their
+    /// interpolation error at a graze, where both are nearly zero: landing
+    /// there would lift off again at the same instant, and again, without
+    /// end. The wheel flies on, a hair into the ground, until it lands
+    /// with a force that does not pull (a later sample), an error within
+    /// that of the dense output.
+    fn lands_pulling(
+        &self,
+        crossing: &Crossing,
+        step: &Step<'_>,
+        span: &Span<'_>,
+        w: usize,
+        t: f64,
+    ) -> bool {
+        let (mut q, mut v) = (self.q.clone(), self.v.clone());
+        step.interpolate(t, &mut q, &mut v);
+        let (force, _) = crossing.system.wheel_reading(w, span, t, &q, &v);
+        self.contacts.pulls(w, force)
     }
 
     /// Wheel `w` switches at `t`, with the scratch's state there: the
