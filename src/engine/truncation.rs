@@ -147,13 +147,6 @@ pub struct ProbeScales {
     pub wheels: Vec<f64>,
 }
 
-/// One mode's response at every sample: `Φ`, `Φ'` and `Φ − g/p²`.
-struct ModeResponse {
-    phi: Vec<f64>,
-    rate: Vec<f64>,
-    dynamic: Vec<f64>,
-}
-
 impl Probe {
     /// The added modes `modes` (damping ratios `zeta`) driven by `history`
     /// on `crossing`'s wheels.
@@ -175,70 +168,49 @@ impl Probe {
             hint: std::sync::atomic::AtomicUsize::new(0),
         };
         let trig = WheelTrig::new(crossing, &modes.wavenumber, &history.t);
-        let forces: Vec<Vec<f64>> = (0..wheels)
-            .map(|w| {
-                (0..samples)
-                    .map(|s| history.forces[s * wheels + w])
-                    .collect()
-            })
-            .collect();
-        let harmonics: Vec<usize> = modes.wavenumber.iter().map(|&k| trig.harmonic(k)).collect();
-        let responses = respond(
-            crossing,
-            (modes, zeta, &harmonics),
-            &trig,
-            &forces,
-            &history.t,
-        );
-        for (j, response) in responses.iter().enumerate() {
-            let mode = (modes, j, harmonics[j]);
-            probe.importance[j] = probe.add_mode(crossing, mode, &trig, response, scales);
+        let mut added = AddedModes::new(crossing, (modes, zeta), &trig, scales);
+        for s in 0..samples {
+            added.advance_to(s, history, &trig);
+            probe.add_sample(s, &mut added, &trig);
         }
+        probe.importance = added.share;
         probe
     }
 
-    /// Adds mode `j`'s response to the shifts and direct parts; returns its
-    /// largest share of a scale.
-    fn add_mode(
-        &mut self,
-        crossing: &Crossing,
-        (modes, j, h): (&LaneModes, usize, usize),
-        trig: &WheelTrig,
-        response: &ModeResponse,
-        scales: &ProbeScales,
-    ) -> f64 {
-        let system = &crossing.system;
-        let speed_k = system.speed * modes.wavenumber[j];
-        let mut share: f64 = 0.0;
-        for (w, wheel) in system.wheels.iter().enumerate() {
-            let y = modes.shape[crossing.lane_of_wheel[w]][j];
-            let (sines, cosines) = trig.column(w, h);
-            let (d, d_rate) = &mut self.shift[w];
-            let per_load = 1.0 / scales.wheels[w];
-            let mut largest: f64 = 0.0;
-            for s in 0..response.phi.len() {
-                let (phi, rate) = (response.phi[s], response.rate[s]);
-                let shift = y * sines[s] * phi;
-                let shift_rate = y * (sines[s] * rate + speed_k * cosines[s] * phi);
-                d[s] += shift;
-                d_rate[s] += shift_rate;
-                largest = largest.max((wheel.stiffness * shift + wheel.damping * shift_rate).abs());
+    /// Adds the added modes' response at sample `s` to the shifts and the
+    /// direct parts, and notes each mode's share of a scale.
+    fn add_sample(&mut self, s: usize, added: &mut AddedModes<'_>, trig: &WheelTrig) {
+        let (x, rate) = (&added.x, &added.v);
+        for (w, (d, d_rate)) in self.shift.iter_mut().enumerate() {
+            let (stiffness, damping, per_load, shape) = added.wheels[w];
+            let (mut shift, mut shift_rate) = (0.0, 0.0);
+            for (j, share) in added.share.iter_mut().enumerate() {
+                let (sin, cos) = trig.at(w, added.harmonics[j], s);
+                let one = shape[j] * sin * x[j];
+                let one_rate = shape[j] * (sin * rate[j] + added.speed_k[j] * cos * x[j]);
+                shift += one;
+                shift_rate += one_rate;
+                *share = share.max((stiffness * one + damping * one_rate).abs() * per_load);
             }
-            share = share.max(largest * per_load);
+            d[s] = shift;
+            d_rate[s] = shift_rate;
         }
-        for i in 0..self.direct.len() {
-            let (sw, sm) = (modes.deflection_shape[i][j], modes.moment_shape[i][j]);
-            let (dw, dm) = &mut self.direct[i];
-            let mut largest: f64 = 0.0;
-            for (s, &dynamic) in response.dynamic.iter().enumerate() {
-                dw[s] += dynamic * sw;
-                dm[s] += dynamic * sm;
-                largest = largest.max(dynamic.abs());
+        for (i, (dw, dm)) in self.direct.iter_mut().enumerate() {
+            let (sw, sm, per) = (
+                &added.modes.deflection_shape[i],
+                &added.modes.moment_shape[i],
+                &added.per_point[i],
+            );
+            let (mut w_sum, mut m_sum) = (0.0, 0.0);
+            for (j, share) in added.share.iter_mut().enumerate() {
+                let dynamic = x[j] - added.g1[j] / added.p2[j];
+                w_sum += dynamic * sw[j];
+                m_sum += dynamic * sm[j];
+                *share = share.max(dynamic.abs() * per[j]);
             }
-            let (per_w, per_m) = (sw.abs() / scales.points[i].0, sm.abs() / scales.points[i].1);
-            share = share.max(largest * per_w.max(per_m));
+            dw[s] = w_sum;
+            dm[s] = m_sum;
         }
-        share
     }
 
     /// `(d_w, d_w')` of wheel `w` at `t`, linear between samples.
@@ -299,90 +271,130 @@ impl Probe {
     }
 }
 
-/// Every added mode driven from rest by `forces` (`[wheel][sample]`) at
-/// `times`, exactly for a forcing linear between samples. The modes are
-/// advanced together, sample by sample, each step a real 2×2 map of
-/// `(Φ, Φ')` and the forcing's ends ([`Propagators`]): independent
-/// multiply-adds across the modes rather than one mode's chain of
-/// dependent ones.
-fn respond(
-    crossing: &Crossing,
-    (modes, zeta, harmonics): (&LaneModes, &[f64], &[usize]),
-    trig: &WheelTrig,
-    forces: &[Vec<f64>],
-    times: &[f64],
-) -> Vec<ModeResponse> {
-    let (count, samples) = (modes.len(), times.len());
-    let forcing = modal_forcing(crossing, (modes, harmonics), trig, forces, samples);
-    let oscillators: Vec<Oscillator> = (0..count)
-        .map(|j| Oscillator {
-            frequency: modes.omega[j],
-            damping: zeta[j],
-        })
-        .collect();
-    let mut cache = PropagatorCache::default();
-    // `[sample][mode]`, as the modes advance together.
-    let (mut phi, mut rate) = (vec![0.0; samples * count], vec![0.0; samples * count]);
-    for s in 1..samples {
-        let (done, next) = phi.split_at_mut(s * count);
-        let (done_rate, next_rate) = rate.split_at_mut(s * count);
-        let (x0, v0) = (&done[(s - 1) * count..], &done_rate[(s - 1) * count..]);
-        let (x1, v1) = (&mut next[..count], &mut next_rate[..count]);
-        let dt = times[s] - times[s - 1];
-        if dt <= 0.0 {
-            // A jump of the force: the state carries over.
-            x1.copy_from_slice(x0);
-            v1.copy_from_slice(v0);
-            continue;
-        }
-        let f = (
-            &forcing[(s - 1) * count..s * count],
-            &forcing[s * count..(s + 1) * count],
-        );
-        cache.get(&oscillators, dt).advance((x0, v0), f, (x1, v1));
-    }
-    (0..count)
-        .map(|j| {
-            let p2 = modes.omega[j] * modes.omega[j];
-            let column = |a: &[f64]| (0..samples).map(|s| a[s * count + j]).collect::<Vec<_>>();
-            let phi_j = column(&phi);
-            let dynamic = (0..samples)
-                .map(|s| phi_j[s] - forcing[s * count + j] / p2)
-                .collect();
-            ModeResponse {
-                rate: column(&rate),
-                phi: phi_j,
-                dynamic,
-            }
-        })
-        .collect()
+/// The added modes driven from rest by the history's wheel forces,
+/// exactly for a forcing linear between samples, advanced together sample
+/// by sample, each step a real 2×2 map of `(Φ, Φ')` and the forcing's ends
+/// ([`Propagators`]): independent multiply-adds across the modes rather
+/// than one mode's chain of dependent ones, and no history of their own.
+struct AddedModes<'a> {
+    modes: &'a LaneModes,
+    oscillators: Vec<Oscillator>,
+    cache: PropagatorCache,
+    harmonics: Vec<usize>,
+    /// `p_j²` and `v k_j`.
+    p2: Vec<f64>,
+    speed_k: Vec<f64>,
+    /// Per wheel: its stiffness, damping, inverse axle load and lane shape
+    /// `Y_j(c_w)`; per wheel, `L_jw / M_j`.
+    wheels: Vec<(f64, f64, f64, &'a [f64])>,
+    loads: Vec<Vec<f64>>,
+    /// `[point][mode]`: the larger of `|S_ij|` over the point's deflection
+    /// and moment scales.
+    per_point: Vec<Vec<f64>>,
+    /// The state now and the forcing at the last and this sample.
+    x: Vec<f64>,
+    v: Vec<f64>,
+    g0: Vec<f64>,
+    g1: Vec<f64>,
+    /// Scratch for the next state.
+    next: (Vec<f64>, Vec<f64>),
+    /// The time reached, and each mode's largest share of a scale.
+    at: Option<f64>,
+    share: Vec<f64>,
 }
 
-/// `g_j = Σ_w (L_jw / M_j) sin(k_j x_w) F_w` at every sample, `[sample][mode]`.
-fn modal_forcing(
-    crossing: &Crossing,
-    (modes, harmonics): (&LaneModes, &[usize]),
-    trig: &WheelTrig,
-    forces: &[Vec<f64>],
-    samples: usize,
-) -> Vec<f64> {
-    let count = modes.len();
-    let mut forcing = vec![0.0; samples * count];
-    let mut own = vec![0.0; samples];
-    for (j, &h) in harmonics.iter().enumerate() {
-        own.fill(0.0);
-        for (w, force) in forces.iter().enumerate() {
-            let load = modes.load[crossing.lane_of_wheel[w]][j] / modes.modal_mass[j];
-            let (sines, _) = trig.column(w, h);
-            for ((g, f), sin) in own.iter_mut().zip(force).zip(sines) {
-                *g += load * sin * f;
-            }
-        }
-        for (s, g) in own.iter().enumerate() {
-            forcing[s * count + j] = *g;
+impl<'a> AddedModes<'a> {
+    fn new(
+        crossing: &'a Crossing,
+        (modes, zeta): (&'a LaneModes, &[f64]),
+        trig: &WheelTrig,
+        scales: &ProbeScales,
+    ) -> Self {
+        let count = modes.len();
+        let system = &crossing.system;
+        let wheels = system
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(w, wheel)| {
+                let shape = &modes.shape[crossing.lane_of_wheel[w]][..];
+                (
+                    wheel.stiffness,
+                    wheel.damping,
+                    1.0 / scales.wheels[w],
+                    shape,
+                )
+            })
+            .collect();
+        let loads = (0..system.wheels.len())
+            .map(|w| {
+                let load = &modes.load[crossing.lane_of_wheel[w]];
+                (0..count).map(|j| load[j] / modes.modal_mass[j]).collect()
+            })
+            .collect();
+        let per_point = scales
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, &(w, m))| {
+                (0..count)
+                    .map(|j| {
+                        let (sw, sm) = (modes.deflection_shape[i][j], modes.moment_shape[i][j]);
+                        (sw.abs() / w).max(sm.abs() / m)
+                    })
+                    .collect()
+            })
+            .collect();
+        Self {
+            modes,
+            oscillators: (0..count)
+                .map(|j| Oscillator {
+                    frequency: modes.omega[j],
+                    damping: zeta[j],
+                })
+                .collect(),
+            cache: PropagatorCache::default(),
+            harmonics: modes.wavenumber.iter().map(|&k| trig.harmonic(k)).collect(),
+            p2: modes.omega.iter().map(|p| p * p).collect(),
+            speed_k: modes.wavenumber.iter().map(|k| system.speed * k).collect(),
+            wheels,
+            loads,
+            per_point,
+            x: vec![0.0; count],
+            v: vec![0.0; count],
+            g0: vec![0.0; count],
+            g1: vec![0.0; count],
+            next: (vec![0.0; count], vec![0.0; count]),
+            at: None,
+            share: vec![0.0; count],
         }
     }
-    forcing
+
+    /// Advances to sample `s` (the next), where the forcing becomes `g1`;
+    /// across a jump of the force (two samples at one time) the state
+    /// carries over.
+    fn advance_to(&mut self, s: usize, history: &ForceHistory, trig: &WheelTrig) {
+        std::mem::swap(&mut self.g0, &mut self.g1);
+        self.g1.fill(0.0);
+        let wheels = self.wheels.len();
+        for (w, load) in self.loads.iter().enumerate() {
+            let force = history.forces[s * wheels + w];
+            for (j, g) in self.g1.iter_mut().enumerate() {
+                *g += load[j] * trig.at(w, self.harmonics[j], s).0 * force;
+            }
+        }
+        let t = history.t[s];
+        if let Some(before) = self.at
+            && t > before
+        {
+            let step = self.cache.get(&self.oscillators, t - before);
+            let (x1, v1) = (&mut self.next.0, &mut self.next.1);
+            step.advance((&self.x, &self.v), (&self.g0, &self.g1), (x1, v1));
+            std::mem::swap(&mut self.x, &mut self.next.0);
+            std::mem::swap(&mut self.v, &mut self.next.1);
+        }
+        self.at = Some(t);
+    }
 }
 
 /// One step's exact map for every mode:
@@ -515,9 +527,9 @@ impl WheelTrig {
             .expect("every probed wavenumber is listed")
     }
 
-    /// Wheel `w`'s sines and cosines of harmonic `h` at every sample.
-    fn column(&self, w: usize, h: usize) -> (&[f64], &[f64]) {
-        let (s, c) = &self.columns[h][w];
-        (s, c)
+    /// Wheel `w`'s `(sin, cos)` of harmonic `h` at sample `s`.
+    fn at(&self, w: usize, h: usize, s: usize) -> (f64, f64) {
+        let (sines, cosines) = &self.columns[h][w];
+        (sines[s], cosines[s])
     }
 }
