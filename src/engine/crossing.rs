@@ -281,6 +281,7 @@ impl Crossing {
         let layout = self.layout();
         let mut maxima = Maxima::new(layout.count());
         let mut sampler = Sampler::new(self, pass.spacing);
+        sampler.follow_peaks = refine;
         sampler.recorder = record.map(|cap| VehicleRecorder::new(self.system.end_time(), cap));
         sampler.history =
             (!self.deck.probe.is_empty() && self.probe.is_none()).then(ForceHistory::default);

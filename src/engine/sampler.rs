@@ -26,6 +26,9 @@ pub(super) struct Sampler {
     pub recorder: Option<VehicleRecorder>,
     /// Every wheel's force at every sample, for the truncation estimate.
     pub history: Option<ForceHistory>,
+    /// Whether the samples are offered to the peaks (not for a pass whose
+    /// history alone matters).
+    pub follow_peaks: bool,
     pub contacts: Contacts,
     /// The first time the linear force of a wheel went below zero.
     pub contact_lost: Option<f64>,
@@ -72,6 +75,7 @@ impl Sampler {
             spacing,
             recorder: None,
             history: None,
+            follow_peaks: true,
             contacts: Contacts::new(crossing.contact, each),
             contact_lost: None,
             span_start: 0.0,
@@ -223,7 +227,9 @@ impl Sampler {
             current: (step, on, &self.flying),
             previous: self.previous.as_ref(),
         };
-        maxima.observe(t, &self.values, (kind.kink, kind.restart), &steps);
+        if self.follow_peaks {
+            maxima.observe(t, &self.values, (kind.kink, kind.restart), &steps);
+        }
     }
 
     /// Every quantity at `t` inside `stored`, into the scratch; quantity
