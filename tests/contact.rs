@@ -527,14 +527,7 @@ fn a_wheel_grazing_with_force_and_gap_at_odds_lands_once() {
         .iter()
         .zip(reference["points"].as_array().unwrap())
     {
-        for key in [
-            "afd_max",
-            "afm_max",
-            "deflection_max",
-            "deflection_min",
-            "moment_max",
-            "moment_min",
-        ] {
+        for key in common::POINT_PEAKS {
             within(a, b, key);
         }
     }

@@ -46,14 +46,7 @@ fn peaks(s: &Value) -> Vec<(String, f64, f64)> {
         ),
     ];
     for p in s["points"].as_array().unwrap() {
-        for key in [
-            "afd_max",
-            "afm_max",
-            "deflection_max",
-            "deflection_min",
-            "moment_max",
-            "moment_min",
-        ] {
+        for key in common::POINT_PEAKS {
             if let Some(v) = p[key].as_f64() {
                 let error = p[format!("{key}_error")].as_f64().unwrap();
                 all.push((format!("y {}: {key}", p["y"]), v, error));

@@ -8,6 +8,16 @@ use serde_json::Value;
 use std::path::PathBuf;
 use std::process::Output;
 
+/// The peaks a summary reports per output point, each with its `_error`.
+pub const POINT_PEAKS: [&str; 6] = [
+    "afd_max",
+    "afm_max",
+    "deflection_max",
+    "deflection_min",
+    "moment_max",
+    "moment_min",
+];
+
 /// The `bridgedyn` binary, run from the repository root.
 pub fn bridgedyn() -> Command {
     let mut cmd = Command::cargo_bin("bridgedyn").unwrap();
