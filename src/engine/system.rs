@@ -561,7 +561,9 @@ impl MultiAxleSystem {
 }
 
 /// `(sin k x, cos k x)` of each distinct harmonic at one wheel, cached for
-/// the first [`Trig::CACHED`] harmonics (the rest are evaluated on demand).
+/// the first [`Trig::CACHED`] harmonics (the rest are evaluated on demand,
+/// a `sin_cos` per mode per wheel: at 8 cached, a 45-mode, nine-harmonic
+/// evaluation cost 1.8 times as much).
 /// Small, so that making one per evaluation costs next to nothing.
 struct Trig {
     x: f64,
@@ -569,7 +571,7 @@ struct Trig {
 }
 
 impl Trig {
-    const CACHED: usize = 8;
+    const CACHED: usize = 16;
 
     fn empty() -> Self {
         Self {
