@@ -278,10 +278,7 @@ fn many_modes(s: &Scenario, result: &Summary) -> Option<Scenario> {
 
 #[test]
 fn defaults_give_a_right_answer_by_themselves() {
-    let cases: usize = std::env::var("BRIDGEDYN_DEFAULTS_CASES")
-        .ok()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(300);
+    let cases = common::random::case_count("BRIDGEDYN_DEFAULTS_CASES", 300);
     let mut r = Random(0xdef0_2026);
     let (mut ok, mut limited, mut truncations) = (0, 0, 0);
     let (mut worst_estimate, mut worst_bound, mut worst_truncation) = (0.0f64, 0.0f64, 0.0f64);

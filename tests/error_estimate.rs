@@ -71,10 +71,7 @@ fn sample(seed: u64, default_cases: usize, generate: fn(&mut Random) -> Scenario
         worst: 0.0,
     };
     // More cases on request, for a deeper look than CI's.
-    let cases: usize = std::env::var("BRIDGEDYN_ESTIMATE_CASES")
-        .ok()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(default_cases);
+    let cases = common::random::case_count("BRIDGEDYN_ESTIMATE_CASES", default_cases);
     for case in 0..cases {
         let s = generate(&mut r);
         let result = match run(&s) {

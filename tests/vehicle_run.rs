@@ -96,10 +96,7 @@ fn random_case(r: &mut Random) -> (String, Vec<String>) {
 /// the estimates of both.
 #[test]
 fn the_estimate_is_honest_against_a_quarter_step() {
-    let cases: usize = std::env::var("BRIDGEDYN_VEHICLE_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(40);
+    let cases = common::random::case_count("BRIDGEDYN_VEHICLE_CASES", 40);
     let mut r = Random(0x5eed_0013);
     let (mut agreed, mut inaccurate, mut too_long, mut worst) = (0, 0, 0, 0.0f64);
     for case in 0..cases {
@@ -152,10 +149,7 @@ fn the_estimate_is_honest_against_a_quarter_step() {
 /// estimate is honest.
 #[test]
 fn fixed_steps_and_the_adaptive_pairs_agree_within_their_estimates() {
-    let cases: usize = std::env::var("BRIDGEDYN_VEHICLE_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(40);
+    let cases = common::random::case_count("BRIDGEDYN_VEHICLE_CASES", 40);
     let mut r = Random(0xada9_0013);
     let (mut agreed, mut inaccurate, mut worst) = (0, 0, 0.0f64);
     let mut pairs = std::collections::BTreeMap::new();

@@ -132,3 +132,12 @@ fn scenario(r: &mut Random, small_patch: bool) -> Scenario {
     }
     config::parse(BASE, "random.toml", &sets).unwrap_or_else(|e| panic!("{sets:?}: {e}"))
 }
+
+/// How many random cases a property test runs: the environment variable
+/// `var` when it holds a count, else `default`.
+pub fn case_count(var: &str, default: usize) -> usize {
+    std::env::var(var)
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(default)
+}
