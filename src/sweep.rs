@@ -35,6 +35,9 @@ pub struct Grid {
     pub key: String,
     /// Values, as TOML value text.
     pub values: Vec<String>,
+    /// The grid as given, `KEY=SPEC`: a part's manifest keeps it, so that
+    /// its rows can be checked against their cases' values.
+    pub spec: String,
 }
 
 /// Splits `v1,v2,...` on the commas outside brackets and quotes, so that list
@@ -107,7 +110,28 @@ fn parse_grid_from(spec: &str, source: &str) -> Result<Grid, Error> {
     if list.iter().any(String::is_empty) {
         return Err(fail("empty value".into()));
     }
-    Ok(Grid { key, values: list })
+    Ok(Grid {
+        key,
+        values: list,
+        spec: spec.trim().to_string(),
+    })
+}
+
+/// The grid values of case `index` of the product of `grids`, in grid
+/// order (the last grid varies fastest).
+pub fn case_values(grids: &[Grid], index: usize) -> Vec<String> {
+    let mut rest = index;
+    let mut values: Vec<String> = grids
+        .iter()
+        .rev()
+        .map(|g| {
+            let v = g.values[rest % g.values.len()].clone();
+            rest /= g.values.len();
+            v
+        })
+        .collect();
+    values.reverse();
+    values
 }
 
 /// A study: the Cartesian product of its grids over one config, first grid
@@ -198,19 +222,7 @@ impl Study {
     /// The grid values of case `index`, in grid order (the last grid
     /// varies fastest).
     pub fn values(&self, index: usize) -> Vec<String> {
-        let mut rest = index;
-        let mut values: Vec<String> = self
-            .grids
-            .iter()
-            .rev()
-            .map(|g| {
-                let v = g.values[rest % g.values.len()].clone();
-                rest /= g.values.len();
-                v
-            })
-            .collect();
-        values.reverse();
-        values
+        case_values(&self.grids, index)
     }
 
     /// The validated scenario of case `index`.

@@ -1,16 +1,20 @@
 //! `bridgedyn merge`: the shards of one sweep, checked by their manifests
-//! ([`crate::shard`]), joined under one header in shard order. The rows of
-//! a case do not depend on the shard that ran it, so the result is byte for
-//! byte the unsharded sweep's. Each part is copied through, so memory does
-//! not grow with the study.
+//! ([`crate::shard`]) and every row against its manifest
+//! ([`crate::shard::check`]), joined under one header in shard order. The
+//! rows of a case do not depend on the shard that ran it, so the result is
+//! byte for byte the unsharded sweep's. Each part is streamed through its
+//! check into the output, which is committed only when every part passed,
+//! so memory does not grow with the study and a refused merge writes
+//! nothing.
 
 use crate::Error;
 use crate::cli::MergeArgs;
 use crate::commands::sweep::is_parquet;
 use crate::output::Transaction;
 use crate::output::parquet::{ParquetPart, ParquetSink};
+use crate::shard::check::{self, ContentHash};
 use crate::shard::{Manifest, check_parts, manifest_path};
-use std::io::{BufRead, BufReader, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Runs `bridgedyn merge`.
@@ -37,32 +41,25 @@ pub fn run(args: &MergeArgs, out: &mut impl Write) -> Result<(), Error> {
     let mut outputs = Transaction::new(args.parts.iter());
     let mut csv = outputs.add("-o", &args.output)?;
     let mut sidecar = outputs.add("-o (its manifest)", &manifest_path(&args.output))?;
-    let mut header: Option<Vec<u8>> = None;
+    let mut content = ContentHash::default();
     let mut rows = 0usize;
-    for (path, _) in &parts {
-        let mut reader =
-            BufReader::new(std::fs::File::open(path).map_err(|e| unreadable(path, e))?);
-        let mut line = Vec::new();
-        reader
-            .read_until(b'\n', &mut line)
-            .map_err(|e| unreadable(path, e))?;
-        match &header {
-            None => {
-                csv.write_with(|w| w.write_all(&line))?;
-                header = Some(line);
+    for (k, (path, manifest)) in parts.iter().enumerate() {
+        let mut header = true;
+        rows += check::csv_part(path, manifest, &mut |bytes| {
+            if std::mem::take(&mut header) {
+                if k > 0 {
+                    return Ok(());
+                }
+                content.header(bytes);
+            } else {
+                content.csv_row(bytes);
             }
-            Some(h) if *h != line => {
-                return Err(Error::Usage(format!(
-                    "{}: its header differs from {}'s: not a part of the same sweep",
-                    path.display(),
-                    parts[0].0.display()
-                )));
-            }
-            Some(_) => {}
-        }
-        rows += copy_rows(&mut reader, path, &mut csv)?;
+            Ok(csv.write_with(|w| w.write_all(bytes))?)
+        })?;
+        content.add_case_runs(&manifest.case_rows);
     }
-    sidecar.write_with(|w| w.write_all(whole(&parts).to_json().as_bytes()))?;
+    let merged = content.finish().into_manifest(&whole(&parts));
+    sidecar.write_with(|w| w.write_all(merged.to_json().as_bytes()))?;
     outputs.commit([csv, sidecar])?;
     writeln!(
         out,
@@ -137,11 +134,8 @@ fn merge_parquet(args: &MergeArgs, out: &mut impl Write) -> Result<(), Error> {
             .map_err(failed)?;
         for (path, _) in &order {
             let part = &opened.iter().find(|(p, _)| p == path).expect("checked").1;
-            part.rows(&mut |row| {
-                rows += 1;
-                sink.push(row)
-            })
-            .map_err(|why| refuse(path, why))?;
+            rows += check::parquet_part(path, part, &mut |row| sink.push(row).map_err(failed))?;
+            sink.add_case_runs(&part.manifest.case_rows);
         }
         sink.finish(&manifest).map_err(failed)?;
     }
@@ -157,30 +151,4 @@ fn merge_parquet(args: &MergeArgs, out: &mut impl Write) -> Result<(), Error> {
         what: "standard output".into(),
         source,
     })
-}
-
-/// Copies the rest of `reader` (a part at `path`) into `csv`, returning
-/// the rows copied.
-fn copy_rows(
-    reader: &mut impl BufRead,
-    path: &Path,
-    csv: &mut crate::output::Output,
-) -> Result<usize, Error> {
-    let mut rows = 0;
-    let mut line = Vec::new();
-    loop {
-        line.clear();
-        let read = reader
-            .read_until(b'\n', &mut line)
-            .map_err(|e| unreadable(path, e))?;
-        if read == 0 {
-            return Ok(rows);
-        }
-        csv.write_with(|w| w.write_all(&line))?;
-        rows += 1;
-    }
-}
-
-fn unreadable(path: &Path, source: std::io::Error) -> Error {
-    Error::Usage(format!("{}: cannot be read ({source})", path.display()))
 }

@@ -6,6 +6,7 @@ use crate::cli::SweepArgs;
 use crate::output::mcap::SpectrumWriter;
 use crate::output::parquet::{Kind, ParquetPart, ParquetSink, Value, typed_cells};
 use crate::output::{Output, Transaction, csv};
+use crate::shard::check::{self, ContentHash};
 use crate::shard::{Manifest, Shard, manifest_path};
 use crate::sweep::{CaseOutcome, Grid, Study, parse_grids, run_study, run_study_rendered};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -218,7 +219,8 @@ struct Sinks<'o> {
 
 /// A case's rows for the table, made on the worker that ran it.
 enum Rendered {
-    Csv(String),
+    /// Each row's text.
+    Csv(Vec<String>),
     Parquet(std::io::Result<Vec<Vec<Value>>>),
 }
 
@@ -226,11 +228,7 @@ enum Rendered {
 /// kinds, typed Parquet rows with them (`names` for messages).
 fn render(case: &CaseOutcome, kinds: Option<&[Kind]>, names: &[String]) -> Rendered {
     match kinds {
-        None => {
-            let mut text = Vec::new();
-            csv::write_case(&mut text, case).expect("writing to memory");
-            Rendered::Csv(String::from_utf8(text).expect("UTF-8 rows"))
-        }
+        None => Rendered::Csv(csv::row_texts(case)),
         Some(kinds) => Rendered::Parquet(
             csv::case_cells(case)
                 .iter()
@@ -240,9 +238,10 @@ fn render(case: &CaseOutcome, kinds: Option<&[Kind]>, names: &[String]) -> Rende
     }
 }
 
-/// The main output: the CSV, or the same rows typed in Parquet.
+/// The main output: the CSV (with the hash of what it holds), or the same
+/// rows typed in Parquet.
 enum Table<'o> {
-    Csv(&'o mut Output),
+    Csv(&'o mut Output, ContentHash),
     Parquet(Box<ParquetSink<&'o mut Output>>, PathBuf),
 }
 
@@ -258,8 +257,12 @@ impl<'o> Sinks<'o> {
     ) -> Result<Self, Error> {
         let table = match parquet {
             None => {
-                table.write_with(|w| csv::write_header(w, keys))?;
-                Table::Csv(table)
+                let mut header = Vec::new();
+                csv::write_header(&mut header, keys).expect("writing to memory");
+                table.write_with(|w| w.write_all(&header))?;
+                let mut content = ContentHash::default();
+                content.header(&header);
+                Table::Csv(table, content)
             }
             Some(kinds) => {
                 let names = keys
@@ -300,14 +303,21 @@ impl<'o> Sinks<'o> {
     /// Writes `case`, whose table rows are `rendered`.
     fn write(&mut self, case: &CaseOutcome, rendered: Rendered) -> Result<(), Error> {
         match (&mut self.table, rendered) {
-            (Table::Csv(file), Rendered::Csv(text)) => {
-                file.write_with(|w| w.write_all(text.as_bytes()))?
+            (Table::Csv(file, content), Rendered::Csv(rows)) => {
+                for row in &rows {
+                    file.write_with(|w| w.write_all(row.as_bytes()))?;
+                    content.csv_row(row.as_bytes());
+                }
+                content.end_case(rows.len());
             }
             (Table::Parquet(sink, path), Rendered::Parquet(rows)) => {
                 let failed = |source| output_error("-o", path, source);
-                for row in rows.map_err(failed)? {
+                let rows = rows.map_err(failed)?;
+                let count = rows.len();
+                for row in rows {
                     sink.push_typed(row).map_err(failed)?;
                 }
+                sink.end_case(count);
             }
             _ => unreachable!("rendered for its table"),
         }
@@ -335,13 +345,19 @@ impl<'o> Sinks<'o> {
         Ok(())
     }
 
-    /// Closes the outputs; a Parquet table takes `manifest` in its metadata.
-    fn finish(self, manifest: Option<&Manifest>) -> Result<(), Error> {
-        if let Table::Parquet(sink, path) = self.table {
-            let manifest = manifest.expect("a Parquet table has a manifest");
-            sink.finish(manifest)
-                .map_err(|source| output_error("-o", &path, source))?;
-        }
+    /// Closes the outputs, and returns `manifest` completed with the
+    /// table's rows and their hash (a Parquet table holds it).
+    fn finish(self, manifest: Option<&Manifest>) -> Result<Option<Manifest>, Error> {
+        let manifest = match self.table {
+            Table::Parquet(sink, path) => {
+                let manifest = manifest.expect("a Parquet table has a manifest");
+                let done = sink
+                    .finish(manifest)
+                    .map_err(|source| output_error("-o", &path, source))?;
+                Some(done)
+            }
+            Table::Csv(_, content) => manifest.map(|m| content.finish().into_manifest(m)),
+        };
         if let Some(file) = self.json {
             file.write_with(|w| writeln!(w, "\n  ]\n}}"))?;
         }
@@ -351,7 +367,7 @@ impl<'o> Sinks<'o> {
                 source: e,
             })?;
         }
-        Ok(())
+        Ok(manifest)
     }
 }
 
@@ -404,9 +420,16 @@ pub fn run(args: &SweepArgs, out: &mut impl Write) -> Result<(), Error> {
         .map_or(0..study.len(), |m| m.cases[0]..m.cases[1]);
     if args.resume
         && let Some(m) = &manifest
-        && let Some(found) = already_written(&args.output, m, parquet)
     {
-        return resumed(out, &args.output, &found);
+        crate::output::remove_stale_temporaries(&manifest_path(&args.output));
+        match already_written(&args.output, m, parquet) {
+            Written::Done(found) => return resumed(out, &args.output, &found),
+            Written::Rerun(why) => eprintln!(
+                "note: --resume: {why}; running shard {} of {} again",
+                m.shard, m.shards
+            ),
+            Written::Absent => {}
+        }
     }
     let mut sidecar = (shard.is_some() && !parquet)
         .then(|| outputs.add("-o (its manifest)", &manifest_path(&args.output)))
@@ -521,12 +544,12 @@ fn run_cases(
         )
     })?;
     bar.finish_and_clear();
-    let done = manifest.map(|m| Manifest {
+    let ran = manifest.map(|m| Manifest {
         failed: tally.failed,
         exit_code: tally.first_failure.as_ref().map_or(0, |f| f.2),
         ..m.clone()
     });
-    sinks.finish(done.as_ref())?;
+    let done = sinks.finish(ran.as_ref())?;
     Ok((tally, done))
 }
 
@@ -553,16 +576,56 @@ fn resumed(out: &mut impl Write, output: &Path, found: &Manifest) -> Result<(), 
     }
 }
 
-/// The manifest of `output` (beside a CSV, inside a Parquet file) if it
-/// and `output` already hold the part `manifest` describes (a CSV's
-/// manifest is committed after it; a Parquet file is whole or absent).
-fn already_written(output: &Path, manifest: &Manifest, parquet: bool) -> Option<Manifest> {
-    let found = if parquet {
-        ParquetPart::open(output).ok()?.manifest
+/// What `--resume` finds at a part's output.
+enum Written {
+    /// Nothing: the part runs.
+    Absent,
+    /// The part, whole and checked against its manifest.
+    Done(Manifest),
+    /// Something that is not the part, and why: it runs again.
+    Rerun(String),
+}
+
+/// Whether `output` (its manifest beside a CSV, inside a Parquet file)
+/// holds the part `manifest` describes, every row checked against it
+/// ([`crate::shard::check`]).
+fn already_written(output: &Path, manifest: &Manifest, parquet: bool) -> Written {
+    if !output.exists() {
+        return Written::Absent;
+    }
+    let shown = output.display();
+    let read = if parquet {
+        ParquetPart::open(output)
+            .map(|part| (part.manifest.clone(), Some(part)))
+            .map_err(|why| format!("{shown} {why}"))
     } else {
-        Manifest::read(&manifest_path(output), output).ok()?
+        Manifest::read(&manifest_path(output), output)
+            .map(|m| (m, None))
+            .map_err(|e| e.to_string())
     };
-    (output.is_file() && found.same_part(manifest)).then_some(found)
+    let (found, part) = match read {
+        Ok(read) => read,
+        Err(why) => return Written::Rerun(why),
+    };
+    if !found.same_part(manifest) {
+        return Written::Rerun(format!(
+            "{shown}: its manifest describes shard {} of {} (cases {}..{} of study {}), not this \
+             part",
+            found.shard,
+            found.shards,
+            found.cases[0],
+            found.cases[1],
+            &found.study[..found.study.len().min(12)]
+        ));
+    }
+    let checked = match &part {
+        Some(part) => check::parquet_part(output, part, &mut |_| Ok(())),
+        None => check::csv_part(output, &found, &mut |_| Ok(())),
+    };
+    match checked {
+        Ok(_) => Written::Done(found),
+        Err(e) => Written::Rerun(e.to_string()),
+    }
 }
 
 fn say(out: &mut impl Write, line: String) -> Result<(), Error> {

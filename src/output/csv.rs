@@ -63,11 +63,21 @@ pub fn write_header(w: &mut impl Write, keys: &[String]) -> std::io::Result<()> 
 
 /// The rows of one case.
 pub fn write_case(w: &mut impl Write, case: &CaseOutcome) -> std::io::Result<()> {
-    for row in case_cells(case) {
-        let fields: Vec<String> = row.iter().map(|c| field(&c.text())).collect();
-        writeln!(w, "{}", fields.join(","))?;
+    for row in row_texts(case) {
+        w.write_all(row.as_bytes())?;
     }
     Ok(())
+}
+
+/// The rows of one case as text, each with its line ending.
+pub fn row_texts(case: &CaseOutcome) -> Vec<String> {
+    case_cells(case)
+        .iter()
+        .map(|row| {
+            let fields: Vec<String> = row.iter().map(|c| field(&c.text())).collect();
+            fields.join(",") + "\n"
+        })
+        .collect()
 }
 
 /// One field of a sweep row, typed: the CSV prints it ([`Cell::text`]),

@@ -25,7 +25,8 @@
 //!   reader.
 //!
 //! Where it stops: SIGKILL or a power cut can leave a `.NAME.PID.N.partial`
-//! file beside a target. Commit renames the regular targets one after
+//! file beside a target; the next command that writes that target removes
+//! it ([`remove_stale_temporaries`]). Commit renames the regular targets one after
 //! another (after checking them again); a rename that still fails, say
 //! because a target became a folder in between, leaves the targets before it
 //! replaced; the error names the one that failed. Content copied into a
@@ -167,6 +168,7 @@ impl Transaction {
         let resolved = target::resolve(option, path)?;
         self.refuse_inputs(option, path, &resolved.identity)?;
         self.refuse_repeats(option, path, &resolved.identity)?;
+        remove_stale(&resolved);
         let temporary = temporary_path(&resolved, path);
         let file = cleanup::lock()
             .create(&temporary, |t| {
@@ -297,6 +299,53 @@ fn rename_regular(outputs: &mut [Output]) -> Result<(), OutputError> {
 fn keep_permissions(temporary: &Path, target: &Path) {
     if let Ok(meta) = std::fs::metadata(target) {
         let _ = std::fs::set_permissions(temporary, meta.permissions());
+    }
+}
+
+/// Removes what an earlier process under SIGKILL or a power cut left beside
+/// the file `path` names (symlinks followed): its `.NAME.PID.N.partial`
+/// temporaries whose process is gone. A command calls it for a target it
+/// may not add ([`Transaction::add`] does it for every target).
+pub fn remove_stale_temporaries(path: &Path) {
+    if let Ok(resolved) = target::resolve("", path) {
+        remove_stale(&resolved);
+    }
+}
+
+/// [`remove_stale_temporaries`] of a resolved target. A process is gone when
+/// `/proc` has no entry for its PID; without `/proc` nothing is removed. Two
+/// machines writing one target on a shared folder would see each other's
+/// temporaries as stale, which is why a study gives each shard its own
+/// output.
+fn remove_stale(resolved: &Resolved) {
+    if resolved.kind != Kind::Regular || !Path::new("/proc/self").exists() {
+        return;
+    }
+    let (Some(folder), Some(name)) = (resolved.path.parent(), resolved.path.file_name()) else {
+        return;
+    };
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    let prefix = format!(".{}.", name.to_string_lossy());
+    let this = std::process::id();
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let file = file.to_string_lossy();
+        let Some((pid, number)) = file
+            .strip_prefix(&prefix)
+            .and_then(|rest| rest.strip_suffix(".partial"))
+            .and_then(|middle| middle.split_once('.'))
+        else {
+            continue;
+        };
+        let numeric = !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit());
+        if let (Ok(pid), true) = (pid.parse::<u32>(), numeric)
+            && pid != this
+            && !Path::new("/proc").join(pid.to_string()).exists()
+        {
+            let _ = std::fs::remove_file(entry.path());
+        }
     }
 }
 

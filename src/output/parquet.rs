@@ -14,10 +14,14 @@
 //!   the bytes depend only on the rows, so a merge of shards that rewrites
 //!   the same rows writes the same file.
 //! - **Manifest.** The file's key-value metadata holds the study's manifest
-//!   ([`crate::shard::Manifest`]) under [`MANIFEST_KEY`], as JSON.
+//!   ([`crate::shard::Manifest`]) under [`MANIFEST_KEY`], as JSON, with the
+//!   row count and the SHA-256 of the rows' rendered cells
+//!   ([`crate::shard::check::ContentHash`]) that the sink computed as it
+//!   wrote them.
 
 use crate::output::csv::Cell;
 use crate::shard::Manifest;
+use crate::shard::check::ContentHash;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
@@ -87,6 +91,7 @@ pub struct ParquetSink<W: Write + Send> {
     names: Vec<String>,
     columns: Vec<Column>,
     rows: usize,
+    content: ContentHash,
 }
 
 fn failure(e: parquet::errors::ParquetError) -> std::io::Error {
@@ -131,6 +136,7 @@ impl<W: Write + Send> ParquetSink<W> {
             names,
             columns,
             rows: 0,
+            content: ContentHash::default(),
         })
     }
 
@@ -142,6 +148,8 @@ impl<W: Write + Send> ParquetSink<W> {
 
     /// One row already typed ([`typed_row`]).
     pub fn push_typed(&mut self, row: Vec<Value>) -> std::io::Result<()> {
+        let cells: Vec<String> = row.iter().map(rendered).collect();
+        self.content.cells(&cells);
         for (column, value) in self.columns.iter_mut().zip(row) {
             match value {
                 Value::Null => {
@@ -201,14 +209,28 @@ impl<W: Write + Send> ParquetSink<W> {
         Ok(())
     }
 
-    /// Writes the last row group and the footer, with `manifest`.
-    pub fn finish(mut self, manifest: &Manifest) -> std::io::Result<()> {
+    /// Notes that the last `rows` rows were one case's.
+    pub fn end_case(&mut self, rows: usize) {
+        self.content.end_case(rows);
+    }
+
+    /// Notes the cases of a part copied whole, as its manifest codes them.
+    pub fn add_case_runs(&mut self, runs: &[[usize; 2]]) {
+        self.content.add_case_runs(runs);
+    }
+
+    /// Writes the last row group and the footer, with `manifest` completed
+    /// by the rows written, their cases and their hashes, which it returns.
+    pub fn finish(mut self, manifest: &Manifest) -> std::io::Result<Manifest> {
         self.flush()?;
+        let manifest = std::mem::take(&mut self.content)
+            .finish()
+            .into_manifest(manifest);
         let json = manifest.to_json().trim_end().to_string();
         self.writer
             .append_key_value_metadata(KeyValue::new(MANIFEST_KEY.to_string(), json));
         self.writer.close().map_err(failure)?;
-        Ok(())
+        Ok(manifest)
     }
 }
 
@@ -270,6 +292,23 @@ pub fn typed_cells(kinds: &[Kind], names: &[String], row: &[Cell]) -> std::io::R
             })
         })
         .collect()
+}
+
+/// A cell's text as [`ParquetPart::rows`] reads it back: the CSV's field
+/// before quoting, empty for a null.
+pub fn rendered(value: &Value) -> String {
+    match value {
+        Value::Null => String::new(),
+        Value::Int(i) => i.to_string(),
+        Value::Double(x) => crate::config::display_number(*x),
+        Value::Bool(b) => b.to_string(),
+        Value::Text(t) => String::from_utf8_lossy(t.data()).into_owned(),
+    }
+}
+
+/// How the grid value `value` of a `kind` column reads back.
+pub fn rendered_grid_value(kind: Kind, value: &str) -> String {
+    typed(kind, value, "").map_or_else(|_| value.to_string(), |v| rendered(&v))
 }
 
 fn typed(kind: Kind, value: &str, name: &str) -> std::io::Result<Value> {
@@ -342,7 +381,7 @@ impl ParquetPart {
     /// Calls `each` with every row, as the CSV fields it was made from.
     pub fn rows(
         &self,
-        each: &mut dyn FnMut(&[String]) -> std::io::Result<()>,
+        each: &mut dyn FnMut(&[String]) -> Result<(), String>,
     ) -> Result<(), String> {
         use parquet::file::reader::FileReader;
         use parquet::record::Field;
@@ -361,7 +400,7 @@ impl ParquetPart {
                     other => return Err(format!("holds an unexpected value {other:?}")),
                 });
             }
-            each(&fields).map_err(|e| e.to_string())?;
+            each(&fields)?;
         }
         Ok(())
     }

@@ -10,7 +10,12 @@
 //! A part's manifest names its study by a SHA-256 hash of everything that
 //! decides its rows: bridgedyn's version, the config's text, the `--set`
 //! overrides and the grids (keys and values, in order). Two parts merge only
-//! if their hashes agree.
+//! if their hashes agree. The manifest also knows its part's rows: how many,
+//! and a SHA-256 of their content ([`check`]), so that `merge` and
+//! `--resume` refuse a part that was cut, edited or paired with another
+//! part's manifest.
+
+pub mod check;
 
 use crate::Error;
 use crate::sweep::Grid;
@@ -18,11 +23,14 @@ use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-/// Slurm's job-array variables that `--shard auto` reads.
-pub const SLURM_VARIABLES: [&str; 3] = [
+/// Slurm's job-array variables that `--shard auto` reads: the first three
+/// always, the last two when Slurm sets them (`sbatch --array=MIN-MAX:STEP`).
+pub const SLURM_VARIABLES: [&str; 5] = [
     "SLURM_ARRAY_TASK_ID",
     "SLURM_ARRAY_TASK_MIN",
     "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_MAX",
+    "SLURM_ARRAY_TASK_STEP",
 ];
 
 /// One shard: the `k`-th of `n`, from 1.
@@ -57,38 +65,67 @@ impl Shard {
         Ok(Self { k, n })
     }
 
-    /// `K = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN + 1` and `N =
-    /// SLURM_ARRAY_TASK_COUNT`, for an array of consecutive task IDs
-    /// (`--array=MIN-MAX`); anything else is refused rather than guessed.
+    /// From Slurm's job-array variables: task `ID = MIN + (K − 1)·STEP` of
+    /// `N = COUNT` tasks, with `COUNT = (MAX − MIN)/STEP + 1` checked when
+    /// `MAX` is set (`STEP` is 1 when unset). A set of variables that does
+    /// not describe such an array is refused, naming them, rather than
+    /// guessed: a list (`--array=1,4,6`) has no step to read.
     fn from_slurm(variable: &dyn Fn(&str) -> Option<String>) -> Result<Self, Error> {
-        let read = |name: &str| -> Result<usize, Error> {
-            let text = variable(name).ok_or_else(|| {
-                Error::Usage(format!(
-                    "--shard auto: {name} is not set; auto reads Slurm's job-array variables \
-                     ({}), so run it as a task of `sbatch --array=1-N`, or give --shard K/N",
-                    SLURM_VARIABLES.join(", ")
-                ))
-            })?;
-            text.trim().parse().map_err(|_| {
+        let read = |name: &str| -> Result<Option<usize>, Error> {
+            let Some(text) = variable(name) else {
+                return Ok(None);
+            };
+            text.trim().parse().map(Some).map_err(|_| {
                 Error::Usage(format!(
                     "--shard auto: {name} = {text:?} is not a non-negative integer"
                 ))
             })
         };
+        let required = |name: &str| -> Result<usize, Error> {
+            read(name)?.ok_or_else(|| {
+                Error::Usage(format!(
+                    "--shard auto: {name} is not set; auto reads Slurm's job-array variables \
+                     ({}), so run it as a task of `sbatch --array=1-N`, or give --shard K/N",
+                    SLURM_VARIABLES.join(", ")
+                ))
+            })
+        };
+        let [id_name, min_name, count_name, max_name, step_name] = SLURM_VARIABLES;
         let (id, min, count) = (
-            read(SLURM_VARIABLES[0])?,
-            read(SLURM_VARIABLES[1])?,
-            read(SLURM_VARIABLES[2])?,
+            required(id_name)?,
+            required(min_name)?,
+            required(count_name)?,
         );
-        if count == 0 || id < min || id - min >= count {
-            return Err(Error::Usage(format!(
-                "--shard auto: SLURM_ARRAY_TASK_ID = {id} is not one of {count} consecutive \
-                 tasks from SLURM_ARRAY_TASK_MIN = {min}; auto needs an array of consecutive \
-                 IDs (--array=MIN-MAX, no step or list): give --shard K/N otherwise"
-            )));
+        let step = read(step_name)?.unwrap_or(1);
+        let refuse = |why: String| {
+            Err(Error::Usage(format!(
+                "--shard auto: {why}; auto needs an array MIN-MAX or MIN-MAX:STEP (no list): \
+                 give --shard K/N otherwise"
+            )))
+        };
+        if step == 0 || count == 0 {
+            return refuse(format!(
+                "{step_name} = {step} and {count_name} = {count} make no array"
+            ));
+        }
+        if let Some(max) = read(max_name)? {
+            let consistent =
+                max >= min && (max - min) % step == 0 && (max - min) / step + 1 == count;
+            if !consistent {
+                return refuse(format!(
+                    "{min_name} = {min}, {max_name} = {max}, {step_name} = {step} and \
+                     {count_name} = {count} disagree (COUNT must be (MAX - MIN)/STEP + 1)"
+                ));
+            }
+        }
+        if id < min || (id - min) % step != 0 || (id - min) / step >= count {
+            return refuse(format!(
+                "{id_name} = {id} is not one of the {count_name} = {count} tasks \
+                 {min_name} + k {step_name} ({min} + k {step})"
+            ));
         }
         Ok(Self {
-            k: id - min + 1,
+            k: (id - min) / step + 1,
             n: count,
         })
     }
@@ -123,6 +160,25 @@ pub struct Manifest {
     /// The exit code its sweep ended with (0, or the first failed case's).
     #[serde(default)]
     pub exit_code: u8,
+    /// The grids as given, `KEY=SPEC`, outermost first: each row's case is
+    /// checked against the values they give.
+    #[serde(default)]
+    pub grids: Vec<String>,
+    /// Its rows (a CSV's header not counted), once written.
+    #[serde(default)]
+    pub rows: Option<usize>,
+    /// SHA-256 of its content, hexadecimal, once written: a CSV's bytes, or
+    /// a Parquet file's rows as rendered cells ([`check::ContentHash`]).
+    #[serde(default)]
+    pub sha256: Option<String>,
+    /// The rows of each of its cases in order, run-length coded: `[rows,
+    /// cases]` pairs (a study of three points is one pair).
+    #[serde(default)]
+    pub case_rows: Vec<[usize; 2]>,
+    /// The first 16 hexadecimal digits of the SHA-256 of each block of
+    /// [`check::BLOCK_ROWS`] rows, so that an edit is found to its block.
+    #[serde(default)]
+    pub blocks: Vec<String>,
 }
 
 impl Manifest {
@@ -146,6 +202,11 @@ impl Manifest {
             keys: grids.iter().map(|g| g.key.clone()).collect(),
             failed: 0,
             exit_code: 0,
+            grids: grids.iter().map(|g| g.spec.clone()).collect(),
+            rows: None,
+            sha256: None,
+            case_rows: Vec::new(),
+            blocks: Vec::new(),
         }
     }
 
@@ -235,6 +296,19 @@ pub fn check_parts(parts: Vec<(PathBuf, Manifest)>) -> Result<Vec<(PathBuf, Mani
     };
     let mut slots: Vec<Option<PathBuf>> = vec![None; first.shards];
     for (path, m) in &parts {
+        if m.study == first.study && m.shards != first.shards {
+            return Err(Error::Usage(format!(
+                "{}: its manifest is shard {} of {}, {}'s of {}: parts of two splits of one \
+                 study (a manifest from an older run?); rerun it with --shard {}/{} --resume",
+                path.display(),
+                m.shard,
+                m.shards,
+                first_path.display(),
+                first.shards,
+                m.shard.min(first.shards),
+                first.shards
+            )));
+        }
         if m.study != first.study || m.shards != first.shards || m.total != first.total {
             return Err(Error::Usage(format!(
                 "{} is from another study than {} (study {} of {} shards, against {} of {}): \
@@ -318,15 +392,67 @@ mod tests {
         }
     }
 
+    fn env(vars: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
+        let vars: Vec<(String, String)> = vars
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        move |name: &str| vars.iter().find(|(k, _)| k == name).map(|(_, v)| v.clone())
+    }
+
+    /// What Slurm sets for task `id` of `--array=MIN-MAX:STEP` (its
+    /// documented `SLURM_ARRAY_TASK_*` variables).
+    fn task(id: usize, min: usize, max: usize, step: usize) -> Result<Shard, Error> {
+        let count = (max - min) / step + 1;
+        let values = [id, min, count, max, step].map(|v| v.to_string());
+        let pairs: Vec<(&str, &str)> = SLURM_VARIABLES
+            .iter()
+            .zip(&values)
+            .map(|(k, v)| (*k, v.as_str()))
+            .collect();
+        Shard::parse("auto", &env(&pairs))
+    }
+
     #[test]
-    fn auto_reads_slurm_and_refuses_anything_else() {
-        let env = |vars: &'static [(&'static str, &'static str)]| {
-            move |name: &str| {
-                vars.iter()
-                    .find(|(k, _)| *k == name)
-                    .map(|(_, v)| v.to_string())
-            }
-        };
+    fn auto_reads_an_array_with_a_step() {
+        // --array=1-9:4 runs tasks 1, 5 and 9: shards 1, 2 and 3 of 3.
+        for (id, k) in [(1, 1), (5, 2), (9, 3)] {
+            assert_eq!(task(id, 1, 9, 4).unwrap(), Shard { k, n: 3 }, "task {id}");
+        }
+        // --array=0-5: six shards.
+        for id in 0..=5 {
+            assert_eq!(task(id, 0, 5, 1).unwrap(), Shard { k: id + 1, n: 6 });
+        }
+        // A task between the steps is not one of the array's.
+        let message = task(3, 1, 9, 4).unwrap_err().to_string();
+        assert!(message.contains("SLURM_ARRAY_TASK_ID = 3"), "{message}");
+    }
+
+    #[test]
+    fn auto_refuses_variables_that_disagree_and_names_them() {
+        // COUNT = 4 for --array=1-9:4, which has 3 tasks.
+        let disagree = env(&[
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ("SLURM_ARRAY_TASK_MAX", "9"),
+            ("SLURM_ARRAY_TASK_STEP", "4"),
+        ]);
+        let message = Shard::parse("auto", &disagree).unwrap_err().to_string();
+        for name in SLURM_VARIABLES[1..].iter() {
+            assert!(message.contains(name), "{name}: {message}");
+        }
+        let zero_step = env(&[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+            ("SLURM_ARRAY_TASK_STEP", "0"),
+        ]);
+        assert!(Shard::parse("auto", &zero_step).is_err());
+    }
+
+    #[test]
+    fn auto_reads_slurm_without_max_and_step_and_refuses_anything_else() {
         let array = env(&[
             ("SLURM_ARRAY_TASK_ID", "5"),
             ("SLURM_ARRAY_TASK_MIN", "3"),
