@@ -219,6 +219,19 @@ impl<W: Write + Send> ParquetSink<W> {
         self.content.add_case_runs(runs);
     }
 
+    /// Writes the last row group and the footer with `manifest` exactly as
+    /// given, its content fields untouched: for the tests that pair rows
+    /// with a manifest that is not theirs, as a damaged study would.
+    #[doc(hidden)]
+    pub fn finish_claiming(mut self, manifest: &Manifest) -> std::io::Result<()> {
+        self.flush()?;
+        let json = manifest.to_json().trim_end().to_string();
+        self.writer
+            .append_key_value_metadata(KeyValue::new(MANIFEST_KEY.to_string(), json));
+        self.writer.close().map_err(failure)?;
+        Ok(())
+    }
+
     /// Writes the last row group and the footer, with `manifest` completed
     /// by the rows written, their cases and their hashes, which it returns.
     pub fn finish(mut self, manifest: &Manifest) -> std::io::Result<Manifest> {
