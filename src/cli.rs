@@ -150,15 +150,21 @@ const MERGE_ABOUT: &str = "Join the shards of a sweep into the unsharded sweep's
 `sweep ... --shard K/N -o part-K.csv` runs the K-th of N contiguous blocks
 of a study's cases and writes part-K.csv.manifest.json beside it: the
 study's SHA-256 hash (bridgedyn's version, the config's text, the --set
-overrides and the grids), K, N and the block's cases (a Parquet part holds
-it in its metadata). `merge` checks that the parts are every shard of one
-study, each once, and writes their rows in case order under one header:
-byte for byte what the unsharded sweep writes, for any N and --jobs. A
-missing, repeated or foreign part is an error that names it, and nothing is
-written. The merged CSV gets a manifest too (shard 1 of 1).
+overrides and the grids), K, N, the block's cases, and what the part holds:
+its rows, each case's row count, and a SHA-256 of its content and of each
+block of 4096 rows (a Parquet part holds the manifest in its metadata).
 
-Slurm: `sbatch --array=1-N` with `--shard auto` (see
-examples/slurm/study.sbatch). GNU parallel, eight shards:
+`merge` checks that the parts are every shard of one study, each once, and
+reads every row against its part's manifest: the header, each row's field
+count, each case's grid values in order, the row count and the hashes. It
+writes their rows in case order under one header: byte for byte what the
+unsharded sweep writes, for any N and --jobs. A missing, repeated, foreign,
+cut or edited part is an error that names it and its first bad line, and
+nothing is written. `sweep --resume` makes the same check and reruns a part
+that fails it. The merged CSV gets a manifest too (shard 1 of 1).
+
+Slurm: `sbatch --array=1-N` or `--array=MIN-MAX:STEP` with `--shard auto`
+(task ID = MIN + (K - 1) STEP; see examples/slurm/study.sbatch). GNU parallel, eight shards:
   parallel bridgedyn sweep study.toml --grid road.seed=1:1000:1 \\
     --shard {}/8 --resume -o part-{}.csv ::: 1 2 3 4 5 6 7 8
   bridgedyn merge part-*.csv -o study.csv";
@@ -177,7 +183,8 @@ indicative, not a design check.";
 
 const STATS_ABOUT: &str = "Statistics of a sweep over one key: a Monte Carlo study over road seeds.
 
-Reads a sweep CSV (e.g. `sweep ... --grid road.seed=1:200:1 -o study.csv`)
+Reads a sweep CSV or Parquet file (e.g. `sweep ... --grid road.seed=1:200:1
+-o study.csv`; a study without rows is an error)
 and groups its rows by every swept key but the one given with --over, and
 by y. Per group and per quantity (afd_max, afm_max, r_max, axle_force_max)
 it gives count, mean, std (the sample standard deviation, n - 1), min, p05,
@@ -233,6 +240,7 @@ Each INPUT is one of:
             points, each point gets a row of panels, AFD beside AFM (Figs.
             8-9). When only the points vary, against y/b: the transverse
             distribution of Figs. 17-18.
+  OUT.parquet  a `sweep` Parquet file, drawn as its CSV would be.
   OUT.mcap  a `run` MCAP: R/(Mg) against the load position x/a on one panel,
             AFM (solid) and AFD (dashed) at each output point on another, as
             in Figs. 10-16.
@@ -546,7 +554,7 @@ pub struct AllowancesArgs {
 /// `bridgedyn stats`.
 #[derive(Debug, Args)]
 pub struct StatsArgs {
-    /// The sweep CSV of the study.
+    /// The study: a sweep's CSV, or its Parquet file (.parquet).
     #[arg(value_name = "STUDY.csv")]
     pub study: PathBuf,
 

@@ -65,6 +65,67 @@ fn statistics_match_pythons_on_the_same_rows() {
         shares.iter().any(|&s| s > 0.0) && shares.iter().any(|&s| s < 1.0),
         "{shares:?}"
     );
+    // The same study as Parquet: the same statistics, and the same figure.
+    let parquet = dir.join("study.parquet");
+    ok(&[
+        "sweep",
+        "configs/vehicles/full-car.toml",
+        "--set",
+        "road.psd=600e-6",
+        "--set",
+        "road.envelope=0.24",
+        "--set",
+        "solver.contact=\"unilateral\"",
+        "--set",
+        "vehicle.start=-10",
+        "--grid",
+        "vehicle.speed=15,20",
+        "--grid",
+        "road.seed=1:12:1",
+        "-o",
+        parquet.to_str().unwrap(),
+    ]);
+    let from_parquet: serde_json::Value = serde_json::from_str(&ok(&[
+        "stats",
+        parquet.to_str().unwrap(),
+        "--over",
+        "road.seed",
+        "--json",
+    ]))
+    .unwrap();
+    assert_eq!(from_parquet, json);
+    let (from_csv_svg, from_parquet_svg) = (dir.join("csv.svg"), dir.join("parquet.svg"));
+    for (input, svg) in [(&study, &from_csv_svg), (&parquet, &from_parquet_svg)] {
+        ok(&[
+            "plot",
+            input.to_str().unwrap(),
+            "--title",
+            "study",
+            "-o",
+            svg.to_str().unwrap(),
+        ]);
+    }
+    assert!(std::fs::read(&from_csv_svg).unwrap() == std::fs::read(&from_parquet_svg).unwrap());
+}
+
+/// A study with a header and no rows is an error for stats as for plot.
+#[test]
+fn an_empty_study_is_an_error_for_stats_and_plot() {
+    let dir = scratch_dir("cli_stats");
+    let study = dir.join("empty.csv");
+    let mut header = Vec::new();
+    bridgedyn::output::csv::write_header(&mut header, &["road.seed".to_string()]).unwrap();
+    std::fs::write(&study, header).unwrap();
+    let svg = dir.join("empty.svg");
+    for args in [
+        vec!["stats", study.to_str().unwrap(), "--over", "road.seed"],
+        vec!["plot", study.to_str().unwrap(), "-o", svg.to_str().unwrap()],
+    ] {
+        let out = bridgedyn().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("empty.csv"), "{args:?}: {err}");
+    }
 }
 
 #[test]

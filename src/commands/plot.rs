@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 /// What an input is, by its extension.
 enum InputKind {
     SweepCsv,
+    SweepParquet,
     RunMcap,
     Config,
 }
@@ -24,6 +25,7 @@ fn kind_of(path: &Path) -> Result<InputKind, PlotError> {
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match extension.as_deref() {
         Some("csv") => Ok(InputKind::SweepCsv),
+        Some("parquet") => Ok(InputKind::SweepParquet),
         Some("mcap") => Ok(InputKind::RunMcap),
         Some("toml") => Ok(InputKind::Config),
         _ => Err(PlotError::UnknownKind {
@@ -180,8 +182,11 @@ fn figure_of(input: &Path, args: &PlotArgs, jobs: usize) -> Result<Figure, Error
     }
     let default_title = || args.title.clone().unwrap_or_else(|| file_label(input));
     match kind {
-        InputKind::SweepCsv => {
-            let text = std::fs::read_to_string(input).map_err(read_error)?;
+        InputKind::SweepCsv | InputKind::SweepParquet => {
+            let text = match kind {
+                InputKind::SweepParquet => parquet_as_csv(input)?,
+                _ => std::fs::read_to_string(input).map_err(read_error)?,
+            };
             if crate::plot::stats::is_stats_header(&text) {
                 return stats_figure(&text, &origin, args, &default_title());
             }
@@ -243,6 +248,23 @@ fn figure_of(input: &Path, args: &PlotArgs, jobs: usize) -> Result<Figure, Error
             }
         }
     }
+}
+
+/// The rows of the Parquet sweep `path` as the CSV of the same sweep
+/// (a plot holds its table in memory either way).
+fn parquet_as_csv(path: &Path) -> Result<String, Error> {
+    use crate::output::csv::field;
+    let refuse = |why: String| Error::Usage(format!("{}: {why}", path.display()));
+    let part = crate::output::parquet::ParquetPart::open(path).map_err(refuse)?;
+    let line = |cells: &[String]| cells.iter().map(|c| field(c)).collect::<Vec<_>>().join(",");
+    let mut text = line(&part.names) + "\n";
+    part.rows(&mut |row| {
+        text.push_str(&line(row));
+        text.push('\n');
+        Ok(())
+    })
+    .map_err(|why| refuse(format!("its rows do not read ({why})")))?;
+    Ok(text)
 }
 
 fn no_axis_key(args: &PlotArgs, origin: &str) -> Result<(), Error> {

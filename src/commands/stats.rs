@@ -64,85 +64,151 @@ fn bad(path: &str, message: String) -> Error {
     Error::Usage(format!("{path}: {message}"))
 }
 
-/// Reads `path`, grouping its rows by every swept key but `over`, and `y`.
+/// Reads the study at `path` (a sweep's CSV or Parquet), grouping its rows
+/// by every swept key but `over`, and `y`. A study without rows is an
+/// error: there is nothing to summarise.
 fn read_study(path: &std::path::Path, over: &str) -> Result<Study, Error> {
     let shown = path.display().to_string();
-    let mut reader = csv::Reader::from_path(path).map_err(|e| bad(&shown, e.to_string()))?;
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| bad(&shown, e.to_string()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let y = header.iter().position(|h| h == "y").ok_or_else(|| {
-        bad(
-            &shown,
-            "has no `y` column: it is not a bridgedyn sweep CSV".into(),
-        )
-    })?;
-    let swept = &header[..y];
-    let Some(over_at) = swept.iter().position(|k| k == over) else {
+    let reader = if crate::commands::sweep::is_parquet(path) {
+        let part = crate::output::parquet::ParquetPart::open(path).map_err(|e| bad(&shown, e))?;
+        let mut reader = StudyReader::new(&shown, part.names.clone(), over)?;
+        let mut failure = None;
+        part.rows(&mut |row| {
+            reader.add(row).map_err(|e| {
+                let message = e.to_string();
+                failure = Some(e);
+                message
+            })
+        })
+        .map_err(|e| failure.take().unwrap_or_else(|| bad(&shown, e)))?;
+        reader
+    } else {
+        let mut csv = csv::Reader::from_path(path).map_err(|e| bad(&shown, e.to_string()))?;
+        let header: Vec<String> = csv
+            .headers()
+            .map_err(|e| bad(&shown, e.to_string()))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut reader = StudyReader::new(&shown, header, over)?;
+        for record in csv.records() {
+            let record = record.map_err(|e| bad(&shown, e.to_string()))?;
+            reader.add(&record.iter().collect::<Vec<&str>>())?;
+        }
+        reader
+    };
+    if reader.rows == 0 {
         return Err(bad(
             &shown,
-            format!(
-                "--over {over}: not a swept key of this study (its keys: {})",
-                swept.join(", ")
-            ),
+            "holds no rows: an empty study has nothing to summarise".into(),
         ));
-    };
-    let column = |name: &str| {
-        header
+    }
+    Ok(reader.study)
+}
+
+/// A study read row by row.
+struct StudyReader<'p> {
+    shown: &'p str,
+    header: Vec<String>,
+    status: usize,
+    quantity_columns: Vec<usize>,
+    grouping: Vec<usize>,
+    lost: Option<usize>,
+    flights: Option<usize>,
+    study: Study,
+    index: BTreeMap<Vec<String>, usize>,
+    rows: usize,
+}
+
+impl<'p> StudyReader<'p> {
+    /// The reader of a study with columns `header`, summarised over `over`.
+    fn new(shown: &'p str, header: Vec<String>, over: &str) -> Result<Self, Error> {
+        let y = header.iter().position(|h| h == "y").ok_or_else(|| {
+            bad(
+                shown,
+                "has no `y` column: it is not a bridgedyn sweep".into(),
+            )
+        })?;
+        let swept = &header[..y];
+        let Some(over_at) = swept.iter().position(|k| k == over) else {
+            return Err(bad(
+                shown,
+                format!(
+                    "--over {over}: not a swept key of this study (its keys: {})",
+                    swept.join(", ")
+                ),
+            ));
+        };
+        let column = |name: &str| {
+            header
+                .iter()
+                .position(|h| h == name)
+                .ok_or_else(|| bad(shown, format!("has no `{name}` column")))
+        };
+        let status = column("status")?;
+        let quantity_columns: Vec<usize> = QUANTITIES
             .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| bad(&shown, format!("has no `{name}` column")))
-    };
-    let status = column("status")?;
-    let quantity_columns: Vec<usize> = QUANTITIES
-        .iter()
-        .map(|q| column(q))
-        .collect::<Result<_, _>>()?;
-    let grouping: Vec<usize> = (0..=y).filter(|&k| k != over_at).collect();
-    let lost = header.iter().position(|h| h == "contact_lost");
-    let flights = header.iter().position(|h| h == "flights");
-    let mut study = Study {
-        group_keys: grouping.iter().map(|&k| header[k].clone()).collect(),
-        groups: Vec::new(),
-        shares: Vec::new(),
-        counts_flights: flights.is_some(),
-        counts_lost: lost.is_some(),
-        failed: 0,
-    };
-    let mut index: BTreeMap<Vec<String>, usize> = BTreeMap::new();
-    for (line, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| bad(&shown, e.to_string()))?;
-        if record.get(status) != Some("ok") {
-            study.failed += 1;
-            continue;
+            .map(|q| column(q))
+            .collect::<Result<_, _>>()?;
+        let grouping: Vec<usize> = (0..=y).filter(|&k| k != over_at).collect();
+        let lost = header.iter().position(|h| h == "contact_lost");
+        let flights = header.iter().position(|h| h == "flights");
+        let study = Study {
+            group_keys: grouping.iter().map(|&k| header[k].clone()).collect(),
+            groups: Vec::new(),
+            shares: Vec::new(),
+            counts_flights: flights.is_some(),
+            counts_lost: lost.is_some(),
+            failed: 0,
+        };
+        Ok(Self {
+            shown,
+            header,
+            status,
+            quantity_columns,
+            grouping,
+            lost,
+            flights,
+            study,
+            index: BTreeMap::new(),
+            rows: 0,
+        })
+    }
+
+    /// Adds one row of fields.
+    fn add<S: AsRef<str>>(&mut self, record: &[S]) -> Result<(), Error> {
+        self.rows += 1;
+        let row = self.rows + 1;
+        let field = |k: usize| record.get(k).map_or("", |f| f.as_ref());
+        if field(self.status) != "ok" {
+            self.study.failed += 1;
+            return Ok(());
         }
-        let key: Vec<String> = grouping.iter().map(|&k| record[k].to_string()).collect();
-        let slot = *index.entry(key.clone()).or_insert_with(|| {
+        let key: Vec<String> = self
+            .grouping
+            .iter()
+            .map(|&k| field(k).to_string())
+            .collect();
+        let study = &mut self.study;
+        let slot = *self.index.entry(key.clone()).or_insert_with(|| {
             study.groups.push((key, vec![Vec::new(); QUANTITIES.len()]));
             study.shares.push(Shares::default());
             study.groups.len() - 1
         });
         let shares = &mut study.shares[slot];
         shares.cases += 1;
-        shares.lost += usize::from(lost.is_some_and(|c| &record[c] == "true"));
-        if let Some(c) = flights {
-            let count: usize = record[c].parse().map_err(|_| {
+        shares.lost += usize::from(self.lost.is_some_and(|c| field(c) == "true"));
+        if let Some(c) = self.flights {
+            let count: usize = field(c).parse().map_err(|_| {
                 bad(
-                    &shown,
-                    format!(
-                        "row {}: `{}` in flights is not a count",
-                        line + 2,
-                        &record[c]
-                    ),
+                    self.shown,
+                    format!("row {row}: `{}` in flights is not a count", field(c)),
                 )
             })?;
             shares.flying += usize::from(count > 0);
         }
-        for (samples, &c) in study.groups[slot].1.iter_mut().zip(&quantity_columns) {
-            let cell = &record[c];
+        for (samples, &c) in study.groups[slot].1.iter_mut().zip(&self.quantity_columns) {
+            let cell = field(c);
             if cell.is_empty() {
                 continue;
             }
@@ -152,18 +218,17 @@ fn read_study(path: &std::path::Path, over: &str) -> Result<Study, Error> {
                 .filter(|v: &f64| v.is_finite())
                 .ok_or_else(|| {
                     bad(
-                        &shown,
+                        self.shown,
                         format!(
-                            "row {}: `{cell}` in {} is not a finite number",
-                            line + 2,
-                            header[c]
+                            "row {row}: `{cell}` in {} is not a finite number",
+                            self.header[c]
                         ),
                     )
                 })?;
             samples.push(value);
         }
+        Ok(())
     }
-    Ok(study)
 }
 
 /// Runs `bridgedyn stats`.

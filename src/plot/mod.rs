@@ -100,8 +100,8 @@ pub enum PlotError {
 
     /// The input is none of the kinds `plot` knows.
     #[error(
-        "{path}: cannot tell what to plot: give a sweep CSV (.csv), a run MCAP (.mcap) or a \
-         config (.toml)"
+        "{path}: cannot tell what to plot: give a sweep CSV (.csv) or Parquet file (.parquet), a \
+         run MCAP (.mcap) or a config (.toml)"
     )]
     UnknownKind { path: String },
 
