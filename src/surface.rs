@@ -11,7 +11,7 @@
 //! apart (0, identical tracks, for a planar vehicle).
 
 use crate::Error;
-use crate::config::{ConfigError, RoadBase, RoadConfig, Scenario, TrackMode};
+use crate::config::{ConfigError, RoadBase, RoadConfig, Scenario, TrackMode, display_number};
 use ::road::{RandomRoad, SampledTrack, Surface, Track, Tracks};
 use std::path::Path;
 
@@ -69,6 +69,7 @@ pub fn build(scenario: &Scenario) -> Result<Surface, Error> {
                 tracks,
                 envelope: config.envelope,
             };
+            check_reach(scenario, from, to)?;
             let reach = from.abs().max(to.abs());
             let (l, r) = random.generate(reach).map_err(road_error)?;
             (Track::Generated(l), Track::Generated(r))
@@ -89,6 +90,46 @@ pub fn build(scenario: &Scenario) -> Result<Surface, Error> {
         config.features.clone(),
         config.envelope,
     ))
+}
+
+/// A random road's path `from..to` within [`::road::MAX_REACH`] of the
+/// origin, or an error on the key that sets the end beyond it:
+/// `vehicle.start` behind the bridge, `bridge.span` ahead.
+fn check_reach(scenario: &Scenario, from: f64, to: f64) -> Result<(), Error> {
+    let limit = ::road::MAX_REACH;
+    let start = scenario.vehicle.as_ref().map_or(0.0, |v| v.start);
+    let (key, value, needed) = if from < -limit {
+        // The path begins `start - from` behind the front axle's start.
+        let behind = start - from;
+        let earliest = -limit + behind;
+        (
+            "vehicle.start",
+            display_number(start),
+            format!(
+                "give vehicle.start = {} m or more (the vehicle and half the envelope lie behind \
+                 it)",
+                display_number((earliest * 100.0).ceil() / 100.0)
+            ),
+        )
+    } else if to > limit {
+        (
+            "bridge.span",
+            display_number(scenario.plate.span()),
+            "a shorter span (the vehicle's length and half the envelope lie beyond it)".into(),
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::Config(ConfigError::OutOfRange {
+        key: key.into(),
+        value,
+        expected: format!(
+            "with a random road (road.class or road.psd), the wheels' path must lie within \
+             ±{limit} m of the bridge's origin, and this one runs from {} to {} m: {needed}",
+            display_number((from * 100.0).round() / 100.0),
+            display_number((to * 100.0).round() / 100.0)
+        ),
+    }))
 }
 
 fn road_error(e: ::road::RoadError) -> Error {

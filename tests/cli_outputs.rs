@@ -384,3 +384,33 @@ fn dev_stdout_is_written_in_order_with_the_report() {
     assert!(status.success());
     summary_and_report(&std::fs::read_to_string(&file).unwrap());
 }
+
+/// A SIGKILLed command leaves its `.NAME.PID.N.partial` behind: the next
+/// command writing NAME removes those of processes that are gone, and keeps
+/// a live process's (this test's own) and other names'.
+#[test]
+fn the_next_command_removes_what_a_killed_one_left_under_its_names() {
+    let dir = folder("stale-temporaries");
+    let csv = dir.join("study.csv");
+    // PID 4,194,304 is above Linux's largest (pid_max ≤ 2^22): never alive.
+    let gone = [
+        ".study.csv.4194304.0.partial",
+        ".study.csv.4194304.17.partial",
+    ];
+    let alive = format!(".study.csv.{}.0.partial", std::process::id());
+    let other = ".other.csv.4194304.0.partial";
+    for name in gone.iter().chain([&alive.as_str(), &other]) {
+        std::fs::write(dir.join(name), b"").unwrap();
+    }
+    succeeded(
+        bridgedyn()
+            .args(["sweep", FIG11])
+            .args(SMALL_SWEEP)
+            .args(["-o", path(&csv)]),
+    );
+    let mut left = partials(&dir);
+    left.sort();
+    let mut kept = vec![alive.clone(), other.to_string()];
+    kept.sort();
+    assert_eq!(left, kept);
+}

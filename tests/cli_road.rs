@@ -172,7 +172,7 @@ fn bad_roads_are_refused_by_key() {
     std::fs::write(dir.join("short.csv"), "x,left\n-5,0\n5,0.001\n").unwrap();
     std::fs::write(dir.join("bad-header.csv"), "pos,z\n0,0\n1,0\n").unwrap();
     let cases: [(&str, &[&str]); 9] = [
-        ("[road]\nclass = \"Z\"\n", &["road.class", "A to H"]),
+        ("[road]\nclass = \"Z\"\n", &["road.class", "\"A\" to \"H\""]),
         (
             "[road]\nclass = \"B\"\npsd = 1e-5\n",
             &["road.class", "road.psd"],
@@ -218,4 +218,57 @@ fn bad_roads_are_refused_by_key() {
         }
         assert!(!out.exists(), "{text}: a file was left");
     }
+}
+
+/// A random road covers ±`MAX_REACH` m: a start beyond it is refused
+/// on `vehicle.start` (not a garbled `road = :`), naming the earliest start
+/// it accepts, which is accepted, and a start 2 cm before it is not.
+#[test]
+fn a_start_beyond_a_random_road_is_refused_on_vehicle_start() {
+    let path = config("far-start.toml", "[road]\nclass = \"B\"\n");
+    let road = |start: &str| {
+        bridgedyn()
+            .args(["road", path.to_str().unwrap()])
+            .args(["--set", &format!("vehicle.start={start}")])
+            .args(["-o", "/dev/null"])
+            .output()
+            .unwrap()
+    };
+    let out = road("-10000");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("vehicle.start = -10000"), "{err}");
+    assert!(err.contains(&format!("±{} m", ::road::MAX_REACH)), "{err}");
+    assert!(!err.contains("road = :"), "{err}");
+    let earliest = err
+        .split("give vehicle.start = ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .expect("the message names the earliest start");
+    let value: f64 = earliest.parse().unwrap();
+    assert!(road(earliest).status.success(), "{earliest}");
+    assert_eq!(road(&format!("{}", value - 0.02)).status.code(), Some(2));
+}
+
+/// ISO 8608 names its classes by capitals: a lower-case letter is refused
+/// on `road.class`, suggesting the capital.
+#[test]
+fn a_lower_case_road_class_is_refused() {
+    let lower = config("lower-class.toml", "[road]\nclass = \"a\"\n");
+    let out = bridgedyn()
+        .args(["road", lower.to_str().unwrap(), "-o", "/dev/null"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("road.class = \"a\"") && err.contains("(\"A\"?)"),
+        "{err}"
+    );
+    let upper = config("upper-class.toml", "[road]\nclass = \"A\"\n");
+    let out = bridgedyn()
+        .args(["road", upper.to_str().unwrap(), "-o", "/dev/null"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
 }

@@ -249,3 +249,32 @@ fn unwritable_outputs_fail_cleanly() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(std::fs::read_to_string(&existing).unwrap(), "previous");
 }
+
+/// Beam theory has no width: a beam run takes a patch and a track wider
+/// than `bridge.width`, which a plate refuses.
+#[test]
+fn a_beam_does_not_check_the_patch_across_the_width() {
+    let narrow = ["--set", "bridge.width=1", "--set", "bridge.span=25"];
+    for config in [
+        "configs/paper/fig02.toml",
+        "configs/vehicles/two-axle-truck.toml",
+    ] {
+        let run = |model: &str| {
+            bridgedyn()
+                .args(["run", config])
+                .args(narrow)
+                .args(["--set", &format!("bridge.model=\"{model}\"")])
+                .output()
+                .unwrap()
+        };
+        let beam = run("beam");
+        assert!(
+            beam.status.success(),
+            "{config}: {}",
+            String::from_utf8_lossy(&beam.stderr)
+        );
+        let plate = run("plate");
+        assert_eq!(plate.status.code(), Some(2), "{config}");
+        assert!(String::from_utf8_lossy(&plate.stderr).contains("lane"));
+    }
+}

@@ -123,31 +123,76 @@ fn merged_shards_are_the_sweep(format: &str) {
     }
 }
 
-/// The shards as a Slurm job array runs them: `--shard auto` with
-/// `SLURM_ARRAY_TASK_ID`, `_MIN` and `_COUNT`, here an array 0-3.
+/// The shards as a Slurm job array runs them: `--shard auto` with the
+/// `SLURM_ARRAY_TASK_*` variables Slurm sets, for `--array=0-3` (ID, MIN and
+/// COUNT only, as older Slurm sets), `--array=1-9:4` (tasks 1, 5, 9) and
+/// `--array=0-5` (with MAX and STEP); each array's parts merge into the
+/// unsharded sweep, and a set of variables that disagree is refused.
 #[test]
 fn slurm_array_tasks_make_the_study() {
     let dir = scratch_dir("cli_shards_slurm");
     let (config, args) = &studies()[0];
     let whole = dir.join("whole.csv");
     sweep(config, args, &[], &whole);
-    let parts: Vec<PathBuf> = (0..4)
-        .map(|id| {
-            let part = dir.join(format!("task-{id}.csv"));
-            bridgedyn()
-                .args(["sweep", config])
-                .args(args)
-                .args(["--shard", "auto", "-o", part.to_str().unwrap()])
-                .env("SLURM_ARRAY_TASK_ID", id.to_string())
-                .env("SLURM_ARRAY_TASK_MIN", "0")
-                .env("SLURM_ARRAY_TASK_COUNT", "4")
-                .output()
-                .unwrap();
-            part
-        })
-        .collect();
-    let merged = dir.join("merged.csv");
-    assert_merge_is(&parts, &merged, &whole);
+    let task = |name: &str, vars: &[(&str, String)]| {
+        let part = dir.join(name);
+        let mut command = bridgedyn();
+        command.args(["sweep", config]).args(args).args([
+            "--shard",
+            "auto",
+            "-o",
+            part.to_str().unwrap(),
+        ]);
+        for (k, v) in vars {
+            command.env(k, v);
+        }
+        (part, command.output().unwrap())
+    };
+    let arrays: [(usize, usize, usize, bool); 3] =
+        [(0, 3, 1, false), (1, 9, 4, true), (0, 5, 1, true)];
+    for (min, max, step, with_max_and_step) in arrays {
+        let count = (max - min) / step + 1;
+        let parts: Vec<PathBuf> = (min..=max)
+            .step_by(step)
+            .map(|id| {
+                let mut vars = vec![
+                    ("SLURM_ARRAY_TASK_ID", id.to_string()),
+                    ("SLURM_ARRAY_TASK_MIN", min.to_string()),
+                    ("SLURM_ARRAY_TASK_COUNT", count.to_string()),
+                ];
+                if with_max_and_step {
+                    vars.push(("SLURM_ARRAY_TASK_MAX", max.to_string()));
+                    vars.push(("SLURM_ARRAY_TASK_STEP", step.to_string()));
+                }
+                let (part, out) = task(&format!("task-{min}-{max}-{step}-{id}.csv"), &vars);
+                assert!(
+                    part.is_file(),
+                    "{min}-{max}:{step} task {id}: {}",
+                    stderr(&out)
+                );
+                part
+            })
+            .collect();
+        let merged = dir.join(format!("merged-{min}-{max}-{step}.csv"));
+        assert_merge_is(&parts, &merged, &whole);
+    }
+    let (_, out) = task(
+        "inconsistent.csv",
+        &[
+            ("SLURM_ARRAY_TASK_ID", "5".into()),
+            ("SLURM_ARRAY_TASK_MIN", "1".into()),
+            ("SLURM_ARRAY_TASK_COUNT", "4".into()),
+            ("SLURM_ARRAY_TASK_MAX", "9".into()),
+            ("SLURM_ARRAY_TASK_STEP", "4".into()),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("SLURM_ARRAY_TASK_COUNT = 4")
+            && stderr(&out).contains("SLURM_ARRAY_TASK_STEP"),
+        "{}",
+        stderr(&out)
+    );
     // Without the array's variables, auto is an error that names them.
     let out = bridgedyn()
         .args(["sweep", config])

@@ -2,14 +2,20 @@
 //! parameters (eqs. 7-8 of the seed) or physically, on a lane with a
 //! square contact patch.
 
+use super::BridgeModel;
 use super::{
     ConfigError, DEFAULT_PATCH, EDGE_ROUNDING, LoadConfig, MAX_SPEED_PARAMETER, RawLoad,
     SMALLEST_PATCH, Vehicle, display_number, out_of_range,
 };
 use plate_modes::Plate;
 
-/// `[load]`, every key range-checked against the plate.
-pub(super) fn validate_load(raw: RawLoad, plate: &Plate) -> Result<LoadConfig, ConfigError> {
+/// `[load]`, every key range-checked against the plate (a beam has no
+/// width, so on a beam the patch is not checked across it).
+pub(super) fn validate_load(
+    raw: RawLoad,
+    plate: &Plate,
+    model: BridgeModel,
+) -> Result<LoadConfig, ConfigError> {
     let lane = raw.lane.unwrap_or(0.0);
     if !(lane.is_finite() && lane.abs() <= 0.5) {
         return Err(out_of_range(
@@ -29,7 +35,7 @@ pub(super) fn validate_load(raw: RawLoad, plate: &Plate) -> Result<LoadConfig, C
     }
     let half_width = patch * plate.span() / plate.width();
     let reach = lane.abs() + half_width;
-    if reach > 0.5 * (1.0 + EDGE_ROUNDING) {
+    if model == BridgeModel::Plate && reach > 0.5 * (1.0 + EDGE_ROUNDING) {
         return Err(out_of_range(
             "load.lane",
             lane,

@@ -577,11 +577,11 @@ fn validate(raw: RawConfig) -> Result<Scenario, ConfigError> {
     let road = raw.road.map(road::validate_road).transpose()?;
     let (load, vehicle) = match raw.vehicle {
         Some(section) => {
-            let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate)?;
+            let config = vehicle::on_the_deck(vehicle::validate_vehicle(section)?, &plate, model)?;
             (vehicle::as_load(&config), Some(config))
         }
         None => (
-            load::validate_load(raw.load.unwrap_or_default(), &plate)?,
+            load::validate_load(raw.load.unwrap_or_default(), &plate, model)?,
             None,
         ),
     };

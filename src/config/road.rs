@@ -93,10 +93,12 @@ pub(super) fn validate_road(raw: RawRoad) -> Result<RoadConfig, ConfigError> {
         (None, None, None) => RoadBase::Flat,
         (Some(class), None, None) => {
             let class = Class::parse(&class).ok_or_else(|| {
+                let capital = Class::parse(&class.trim().to_uppercase())
+                    .map_or(String::new(), |c| format!(" (\"{}\"?)", c.letter()));
                 out_of_range(
                     "road.class",
                     format!("\"{class}\""),
-                    "must be one of A to H",
+                    format!("an ISO 8608 class, a capital letter from \"A\" to \"H\"{capital}"),
                 )
             })?;
             RoadBase::Random {

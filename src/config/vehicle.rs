@@ -7,6 +7,7 @@
 //! axles become arrays of tables, and the user's entries, given as arrays
 //! or by index (`--set vehicle.axle.1.track=1.8`), override them key by key.
 
+use super::BridgeModel;
 use super::{
     ConfigError, DEFAULT_PATCH, LoadConfig, MAX_SPEED_PARAMETER, display_number, out_of_range,
 };
@@ -314,12 +315,17 @@ pub(super) fn validate_vehicle(raw: RawVehicle) -> Result<VehicleConfig, ConfigE
     })
 }
 
-/// Checks that every wheel's patch lies on the deck: `|c ± track/2| + e`
-/// within `b/2`, with `e = patch · a`.
+/// Checks that every wheel's patch lies on the plate's deck: `|c ±
+/// track/2| + e` within `b/2`, with `e = patch · a`. Beam theory has no
+/// width: on a beam nothing is checked.
 pub(super) fn on_the_deck(
     config: VehicleConfig,
     plate: &Plate,
+    model: BridgeModel,
 ) -> Result<VehicleConfig, ConfigError> {
+    if model == BridgeModel::Beam {
+        return Ok(config);
+    }
     let (a, b) = (plate.span(), plate.width());
     let centre = config.lane * b;
     let half_side = config.patch * a;

@@ -43,6 +43,10 @@ pub const SPACING: f64 = 0.01;
 pub const MIN_POINTS: usize = 1 << 15;
 /// The most grid points: `±1.3 km`.
 pub const MAX_POINTS: usize = 1 << 18;
+/// The farthest a random road's path may reach from the origin, m: the
+/// grid of [`MAX_POINTS`] less the two points either end needs
+/// (1310.71 m).
+pub const MAX_REACH: f64 = (MAX_POINTS - 2) as f64 * SPACING / 2.0;
 
 /// How the second track relates to the first.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,19 +103,17 @@ fn harmonics(points: usize, band: (f64, f64)) -> Vec<(usize, f64)> {
 impl RandomRoad {
     /// The number of grid points for a path within `reach` m of the origin.
     pub fn points(reach: f64) -> Result<usize, RoadError> {
-        let needed = (2.0 * reach.abs() / SPACING).ceil() as usize + 2;
-        let points = needed.next_power_of_two().max(MIN_POINTS);
-        if points > MAX_POINTS || !reach.is_finite() {
+        if !(reach.abs() <= MAX_REACH) {
             return Err(RoadError::Parameter {
                 key: "road",
                 value: format!("a path reaching {reach} m"),
                 reason: format!(
-                    "a random road covers at most ±{} m of the bridge's origin",
-                    MAX_POINTS as f64 * SPACING / 2.0
+                    "a random road covers at most ±{MAX_REACH} m of the bridge's origin"
                 ),
             });
         }
-        Ok(points)
+        let needed = (2.0 * reach.abs() / SPACING).ceil() as usize + 2;
+        Ok(needed.next_power_of_two().max(MIN_POINTS))
     }
 
     /// `A_i²/2`: the PSD's integral over the harmonic's cell within the

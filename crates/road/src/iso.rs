@@ -54,12 +54,10 @@ impl Class {
         Class::H,
     ];
 
-    /// The class named by one letter, `A` to `H` (either case).
+    /// The class named by its capital letter, `A` to `H`, as ISO 8608
+    /// names them (a lower-case letter is not a class).
     pub fn parse(text: &str) -> Option<Self> {
-        let letter = text.trim();
-        Self::ALL
-            .into_iter()
-            .find(|c| c.letter().eq_ignore_ascii_case(letter))
+        Self::ALL.into_iter().find(|c| c.letter() == text)
     }
 
     /// Its letter.

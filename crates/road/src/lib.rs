@@ -28,7 +28,7 @@ mod surface;
 
 pub use error::RoadError;
 pub use feature::{Feature, FeatureKind};
-pub use generate::{Harmonic, RandomRoad, Tracks};
+pub use generate::{Harmonic, MAX_REACH, RandomRoad, Tracks};
 pub use iso::{Class, Psd};
 pub use sampled::SampledTrack;
 pub use surface::{Side, Surface, Track};

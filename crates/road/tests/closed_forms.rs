@@ -59,7 +59,8 @@ fn iso_classes_are_the_table() {
     for (class, mean) in Class::ALL.iter().zip(table) {
         assert!((class.gd_n0() - mean * 1e-6).abs() < 1e-18);
         assert_eq!(Class::holding(mean * 1e-6), *class);
-        assert_eq!(Class::parse(&class.letter().to_lowercase()), Some(*class));
+        assert_eq!(Class::parse(class.letter()), Some(*class));
+        assert_eq!(Class::parse(&class.letter().to_lowercase()), None);
     }
     assert_eq!(Class::holding(31.9e-6), Class::A);
     assert_eq!(Class::holding(32e-6), Class::B);
