@@ -12,7 +12,8 @@ use crate::cli::MergeArgs;
 use crate::commands::sweep::is_parquet;
 use crate::output::Transaction;
 use crate::output::parquet::{ParquetPart, ParquetSink};
-use crate::shard::check::{self, ContentHash};
+use crate::shard::check;
+use crate::shard::content::ContentHash;
 use crate::shard::{Manifest, check_parts, manifest_path};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -44,17 +45,11 @@ pub fn run(args: &MergeArgs, out: &mut impl Write) -> Result<(), Error> {
     let mut content = ContentHash::default();
     let mut rows = 0usize;
     for (k, (path, manifest)) in parts.iter().enumerate() {
-        let mut header = true;
-        rows += check::csv_part(path, manifest, &mut |bytes| {
-            if std::mem::take(&mut header) {
-                if k > 0 {
-                    return Ok(());
-                }
-                content.header(bytes);
-            } else {
-                content.csv_row(bytes);
-            }
-            Ok(csv.write_with(|w| w.write_all(bytes))?)
+        rows += check::csv_part(path, manifest, &mut |block| {
+            // The first part's header heads the merge; the others' are dropped.
+            let from = if k == 0 { 0 } else { block.header };
+            content.shared(block, from);
+            Ok(csv.write_with(|w| w.write_all(&block.bytes[from..]))?)
         })?;
         content.add_case_runs(&manifest.case_rows);
     }

@@ -16,12 +16,12 @@
 //! - **Manifest.** The file's key-value metadata holds the study's manifest
 //!   ([`crate::shard::Manifest`]) under [`MANIFEST_KEY`], as JSON, with the
 //!   row count and the SHA-256 of the rows' rendered cells
-//!   ([`crate::shard::check::ContentHash`]) that the sink computed as it
+//!   ([`crate::shard::content::ContentHash`]) that the sink computed as it
 //!   wrote them.
 
 use crate::output::csv::Cell;
 use crate::shard::Manifest;
-use crate::shard::check::ContentHash;
+use crate::shard::content::ContentHash;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
@@ -140,16 +140,33 @@ impl<W: Write + Send> ParquetSink<W> {
         })
     }
 
-    /// One row of fields as the CSV has them before quoting (empty: null).
+    /// One row of fields as the CSV has them before quoting (empty: null),
+    /// as [`ParquetPart::rows`] reads them back: hashed as they are given
+    /// when each reads back as itself (numbers print in their shortest
+    /// exact form), else as stored.
     pub fn push(&mut self, row: &[String]) -> std::io::Result<()> {
         let typed = typed_row(&self.kinds, &self.names, row)?;
-        self.push_typed(typed)
+        let as_given = typed.iter().zip(row).all(|(value, text)| match value {
+            Value::Text(t) => t.data() == text.as_bytes(),
+            _ => true,
+        });
+        if as_given {
+            self.content.cells(row);
+        } else {
+            let cells: Vec<String> = typed.iter().map(rendered).collect();
+            self.content.cells(&cells);
+        }
+        self.store(typed)
     }
 
     /// One row already typed ([`typed_row`]).
     pub fn push_typed(&mut self, row: Vec<Value>) -> std::io::Result<()> {
         let cells: Vec<String> = row.iter().map(rendered).collect();
         self.content.cells(&cells);
+        self.store(row)
+    }
+
+    fn store(&mut self, row: Vec<Value>) -> std::io::Result<()> {
         for (column, value) in self.columns.iter_mut().zip(row) {
             match value {
                 Value::Null => {

@@ -16,6 +16,8 @@
 //! part's manifest.
 
 pub mod check;
+pub mod content;
+pub mod records;
 
 use crate::Error;
 use crate::sweep::Grid;
@@ -168,15 +170,15 @@ pub struct Manifest {
     #[serde(default)]
     pub rows: Option<usize>,
     /// SHA-256 of its content, hexadecimal, once written: a CSV's bytes, or
-    /// a Parquet file's rows as rendered cells ([`check::ContentHash`]).
+    /// a Parquet file's rows as rendered cells ([`content::ContentHash`]).
     #[serde(default)]
     pub sha256: Option<String>,
     /// The rows of each of its cases in order, run-length coded: `[rows,
     /// cases]` pairs (a study of three points is one pair).
     #[serde(default)]
     pub case_rows: Vec<[usize; 2]>,
-    /// The first 16 hexadecimal digits of the SHA-256 of each block of
-    /// [`check::BLOCK_ROWS`] rows, so that an edit is found to its block.
+    /// The CRC-32 (IEEE) of each block of [`content::BLOCK_ROWS`] rows,
+    /// hexadecimal, so that an edit the SHA-256 finds is found to its block.
     #[serde(default)]
     pub blocks: Vec<String>,
 }
