@@ -2,8 +2,9 @@
 //! speeds times 100 mass ratios, three points: 30,300 rows) in three parts,
 //! CSV and Parquet, merged by `bridgedyn merge` (every row checked against
 //! its manifest, then written) against the same parts copied unchecked into
-//! the same kind of output (what `merge` did before the checks), and the
-//! checks alone (read, check, hash; nothing written).
+//! the same kind of output: line by line as `merge` did before the checks,
+//! and (CSV) in the merge's own 1 MiB blocks; and the checks alone (read,
+//! check, hash; nothing written).
 
 use bridgedyn::output::Transaction;
 use bridgedyn::output::parquet::{ParquetPart, ParquetSink};
@@ -72,6 +73,32 @@ fn copy_csv_unchecked(parts: &[PathBuf], output: &Path) {
     outputs.commit([csv]).unwrap();
 }
 
+/// The parts' bytes copied in blocks of 1 MiB under the first part's
+/// header, unchecked and unhashed: the merge's own copy without its checks.
+fn copy_csv_blocks_unchecked(parts: &[PathBuf], output: &Path) {
+    use std::io::Read;
+    let mut outputs = Transaction::new(parts.iter());
+    let mut csv = outputs.add("-o", output).unwrap();
+    let mut block = vec![0u8; 1 << 20];
+    for (k, path) in parts.iter().enumerate() {
+        let mut file = std::fs::File::open(path).unwrap();
+        let mut first = true;
+        loop {
+            let read = file.read(&mut block).unwrap();
+            if read == 0 {
+                break;
+            }
+            let from = match (first, k) {
+                (true, k) if k > 0 => block.iter().position(|&b| b == b'\n').unwrap() + 1,
+                _ => 0,
+            };
+            first = false;
+            csv.write_with(|w| w.write_all(&block[from..read])).unwrap();
+        }
+    }
+    outputs.commit([csv]).unwrap();
+}
+
 fn copy_parquet_unchecked(parts: &[PathBuf], output: &Path) {
     let opened: Vec<ParquetPart> = parts
         .iter()
@@ -110,6 +137,9 @@ fn bench_merge(c: &mut Criterion) {
     });
     group.bench_function("csv/copy_unchecked", |b| {
         b.iter(|| copy_csv_unchecked(&csv, &merged))
+    });
+    group.bench_function("csv/block_copy_unchecked", |b| {
+        b.iter(|| copy_csv_blocks_unchecked(&csv, &merged))
     });
     let manifests: Vec<Manifest> = csv
         .iter()

@@ -96,10 +96,12 @@ fn whole_records(bytes: &[u8], mut line: usize) -> (Vec<(usize, usize)>, usize, 
     while let Some(at) = memchr::memchr(b'\n', &bytes[search..]) {
         let end = search + at + 1;
         let record = &bytes[start..end];
-        let balanced = memchr::memchr(b'"', record).is_none()
-            || memchr::memchr_iter(b'"', record).count() % 2 == 0;
         search = end;
-        if balanced {
+        if memchr::memchr(b'"', record).is_none() {
+            records.push((line, end));
+            line += 1;
+            start = end;
+        } else if memchr::memchr_iter(b'"', record).count() % 2 == 0 {
             records.push((line, end));
             line += memchr::memchr_iter(b'\n', record).count();
             start = end;
