@@ -26,7 +26,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// Slurm's job-array variables that `--shard auto` reads: the first three
-/// always, the last two when Slurm sets them (`sbatch --array=MIN-MAX:STEP`).
+/// always, the last two when Slurm sets them (`sbatch --array=MIN-MAX:STEP`;
+/// Slurm's job-array documentation, slurm.schedmd.com/job_array.html).
 pub const SLURM_VARIABLES: [&str; 5] = [
     "SLURM_ARRAY_TASK_ID",
     "SLURM_ARRAY_TASK_MIN",
