@@ -582,7 +582,7 @@ enum Written {
     /// Nothing: the part runs.
     Absent,
     /// The part, whole and checked against its manifest.
-    Done(Manifest),
+    Done(Box<Manifest>),
     /// Something that is not the part, and why: it runs again.
     Rerun(String),
 }
@@ -624,7 +624,7 @@ fn already_written(output: &Path, manifest: &Manifest, parquet: bool) -> Written
         None => check::csv_part(output, &found, &mut |_| Ok(())),
     };
     match checked {
-        Ok(_) => Written::Done(found),
+        Ok(_) => Written::Done(Box::new(found)),
         Err(e) => Written::Rerun(e.to_string()),
     }
 }

@@ -45,7 +45,7 @@ pub fn csv_part(
     let unreadable = |e: std::io::Error| refuse(format!("cannot be read ({e})"));
     let mut check: Option<PartCheck> = None;
     let mut rows = 0;
-    while let Some(block) = blocks.next().map_err(unreadable)? {
+    while let Some(block) = blocks.next_block().map_err(unreadable)? {
         let block = block.map_err(|line| {
             refuse(format!(
                 "line {line} is cut (the file ends inside it): the part was cut"
@@ -153,6 +153,9 @@ pub fn parquet_part(
     Ok(row)
 }
 
+/// How a case's grid value reads in a row, by its key's position.
+type Render<'m> = Box<dyn Fn(usize, &str) -> String + 'm>;
+
 /// The checks 2 to 5 of a part's rows against `manifest`, hashing them as
 /// it goes.
 pub struct PartCheck<'m> {
@@ -161,7 +164,7 @@ pub struct PartCheck<'m> {
     /// A row's field count.
     fields: usize,
     /// How a case's grid value reads in a row (by its key's position).
-    render: Box<dyn Fn(usize, &str) -> String + 'm>,
+    render: Render<'m>,
     /// "line" (CSV) or "row" (Parquet), for messages.
     unit: &'static str,
     /// The case of the last row, its values as rendered, and its rows
@@ -282,7 +285,7 @@ impl<'m> PartCheck<'m> {
 
     /// Counts the row at `at` into its block and its case.
     fn take_row(&mut self, at: usize) -> Result<(), String> {
-        if self.seen % BLOCK_ROWS == 0 {
+        if self.seen.is_multiple_of(BLOCK_ROWS) {
             self.block_starts.push(at);
         }
         self.seen += 1;
@@ -390,7 +393,6 @@ impl<'m> PartCheck<'m> {
              the sweep wrote it, or the manifest is another part's",
             &content.sha256[..12],
             &expected_sha[..expected_sha.len().min(12)]
-        ))
-        .into())
+        )))
     }
 }

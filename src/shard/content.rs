@@ -232,7 +232,7 @@ fn hasher() -> Option<&'static Mutex<SyncSender<Job>>> {
     static HASHER: OnceLock<Option<Mutex<SyncSender<Job>>>> = OnceLock::new();
     HASHER
         .get_or_init(|| {
-            let (sender, jobs) = std::sync::mpsc::sync_channel::<Job>(16);
+            let (sender, jobs) = std::sync::mpsc::sync_channel::<Job>(4);
             std::thread::Builder::new()
                 .name("bridgedyn-sha256".into())
                 .spawn(move || {

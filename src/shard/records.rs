@@ -23,7 +23,7 @@ pub struct SharedRows {
     pub ends: Arc<Vec<usize>>,
 }
 
-/// A block read by [`RecordBlocks::next`]: its bytes, and per record its
+/// A block read by [`RecordBlocks::next_block`]: its bytes, and per record its
 /// first line and its end.
 pub struct Block {
     pub bytes: Vec<u8>,
@@ -53,7 +53,7 @@ impl<R: Read> RecordBlocks<R> {
 
     /// The next block; `Err(line)` when the file ends inside the record
     /// starting at `line`; `None` at the end.
-    pub fn next(&mut self) -> std::io::Result<Option<Result<Block, usize>>> {
+    pub fn next_block(&mut self) -> std::io::Result<Option<Result<Block, usize>>> {
         let mut bytes = std::mem::take(&mut self.carry);
         loop {
             if self.ended {
@@ -101,7 +101,7 @@ fn whole_records(bytes: &[u8], mut line: usize) -> (Vec<(usize, usize)>, usize, 
             records.push((line, end));
             line += 1;
             start = end;
-        } else if memchr::memchr_iter(b'"', record).count() % 2 == 0 {
+        } else if memchr::memchr_iter(b'"', record).count().is_multiple_of(2) {
             records.push((line, end));
             line += memchr::memchr_iter(b'\n', record).count();
             start = end;
@@ -175,10 +175,10 @@ mod tests {
         assert_eq!(records, [(1, 14), (3, 20)]);
         assert_eq!((end, line), (20, 4));
         let mut blocks = RecordBlocks::new(&text[..]);
-        let block = blocks.next().unwrap().unwrap().ok().unwrap();
+        let block = blocks.next_block().unwrap().unwrap().ok().unwrap();
         assert_eq!(block.records, [(1, 14), (3, 20)]);
-        assert!(matches!(blocks.next().unwrap(), Some(Err(4))));
-        assert!(blocks.next().unwrap().is_none());
+        assert!(matches!(blocks.next_block().unwrap(), Some(Err(4))));
+        assert!(blocks.next_block().unwrap().is_none());
     }
 
     /// Over three reads' worth of records, some with a quoted line break:
@@ -203,7 +203,7 @@ mod tests {
         assert!(text.len() > 2 * READ);
         let mut blocks = RecordBlocks::new(&text[..]);
         let (mut joined, mut lines) = (Vec::new(), Vec::new());
-        while let Some(block) = blocks.next().unwrap() {
+        while let Some(block) = blocks.next_block().unwrap() {
             let block = block.ok().unwrap();
             let mut start = 0;
             for &(line, end) in &block.records {

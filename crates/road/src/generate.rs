@@ -103,7 +103,7 @@ fn harmonics(points: usize, band: (f64, f64)) -> Vec<(usize, f64)> {
 impl RandomRoad {
     /// The number of grid points for a path within `reach` m of the origin.
     pub fn points(reach: f64) -> Result<usize, RoadError> {
-        if !(reach.abs() <= MAX_REACH) {
+        if reach.is_nan() || reach.abs() > MAX_REACH {
             return Err(RoadError::Parameter {
                 key: "road",
                 value: format!("a path reaching {reach} m"),
