@@ -6,28 +6,31 @@ mod common;
 
 use common::{bridgedyn, ok, scratch_dir};
 
+/// The full car over 12 seeds of a rough road at two speeds, flying: the
+/// sweep's arguments but its output.
+const STUDY: [&str; 15] = [
+    "sweep",
+    "configs/vehicles/full-car.toml",
+    "--set",
+    "road.psd=600e-6",
+    "--set",
+    "road.envelope=0.24",
+    "--set",
+    "solver.contact=\"unilateral\"",
+    "--set",
+    "vehicle.start=-10",
+    "--grid",
+    "vehicle.speed=15,20",
+    "--grid",
+    "road.seed=1:12:1",
+    "-o",
+];
+
 #[test]
 fn statistics_match_pythons_on_the_same_rows() {
     let dir = scratch_dir("cli_stats");
     let (study, stats) = (dir.join("study.csv"), dir.join("stats.csv"));
-    ok(&[
-        "sweep",
-        "configs/vehicles/full-car.toml",
-        "--set",
-        "road.psd=600e-6",
-        "--set",
-        "road.envelope=0.24",
-        "--set",
-        "solver.contact=\"unilateral\"",
-        "--set",
-        "vehicle.start=-10",
-        "--grid",
-        "vehicle.speed=15,20",
-        "--grid",
-        "road.seed=1:12:1",
-        "-o",
-        study.to_str().unwrap(),
-    ]);
+    ok(&[&STUDY[..], &[study.to_str().unwrap()]].concat());
     let printed = ok(&[
         "stats",
         study.to_str().unwrap(),
@@ -67,24 +70,7 @@ fn statistics_match_pythons_on_the_same_rows() {
     );
     // The same study as Parquet: the same statistics, and the same figure.
     let parquet = dir.join("study.parquet");
-    ok(&[
-        "sweep",
-        "configs/vehicles/full-car.toml",
-        "--set",
-        "road.psd=600e-6",
-        "--set",
-        "road.envelope=0.24",
-        "--set",
-        "solver.contact=\"unilateral\"",
-        "--set",
-        "vehicle.start=-10",
-        "--grid",
-        "vehicle.speed=15,20",
-        "--grid",
-        "road.seed=1:12:1",
-        "-o",
-        parquet.to_str().unwrap(),
-    ]);
+    ok(&[&STUDY[..], &[parquet.to_str().unwrap()]].concat());
     let from_parquet: serde_json::Value = serde_json::from_str(&ok(&[
         "stats",
         parquet.to_str().unwrap(),
