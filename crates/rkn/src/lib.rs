@@ -12,7 +12,8 @@
 //! - [`tableau::DOPRI54`], the Dormand-Prince pair RK5(4) in Nyström form,
 //!   for error control on damped systems;
 //! - [`oscillator`], one damped oscillator advanced exactly over a step of
-//!   linear forcing (Nigam-Jennings in φ-function form);
+//!   linear forcing (Nigam-Jennings in φ-function form), or of the cubic
+//!   Hermite forcing its ends' values and slopes give (exponential-Hermite);
 //! - [`integrate`], one loop for fixed and adaptive steps, which lands exactly
 //!   on the stop time, never allocates, and calls an [`Observer`] with every
 //!   accepted step and its quintic Hermite dense output ([`dense`]).
