@@ -170,46 +170,67 @@ enum Roots {
     Real([(f64, f64, f64, f64); 2]),
 }
 
+/// The roots of `λ² + 2ζpλ + p² = 0`.
+enum Eigenvalues {
+    /// `ζ < 1`: `λ = −decay ± i ω_d`.
+    Pair { decay: f64, omega_d: f64 },
+    /// `ζ >= 1`: two real roots (`ζ = 1` taken a hair overdamped).
+    Real(f64, f64),
+}
+
+impl Eigenvalues {
+    /// `λ h` for the pair's `λ = −decay + i ω_d`.
+    fn scaled(decay: f64, omega_d: f64, h: f64) -> Complex {
+        Complex {
+            re: -decay * h,
+            im: omega_d * h,
+        }
+    }
+}
+
 impl Oscillator {
-    /// The propagator over steps of length `h > 0`.
-    pub fn step(&self, h: f64) -> LinearStep {
+    fn eigenvalues(&self) -> Eigenvalues {
         let p = self.frequency;
         if self.damping >= 1.0 {
             let zeta = self.damping.max(1.0 + 1e-7);
             let root = p * (zeta * zeta - 1.0).sqrt();
-            let each = |lambda: f64| {
-                let (e, phi1, phi2) = phi(Complex {
-                    re: lambda * h,
-                    im: 0.0,
-                });
-                (lambda, e.re, h * phi1.re, h * phi2.re)
-            };
-            return LinearStep {
-                h,
-                roots: Roots::Real([each(-zeta * p + root), each(-zeta * p - root)]),
-            };
+            return Eigenvalues::Real(-zeta * p + root, -zeta * p - root);
         }
-        let decay = self.damping * p;
-        let omega_d = p * (1.0 - self.damping * self.damping).sqrt();
-        let z = Complex {
-            re: -decay * h,
-            im: omega_d * h,
+        Eigenvalues::Pair {
+            decay: self.damping * p,
+            omega_d: p * (1.0 - self.damping * self.damping).sqrt(),
+        }
+    }
+
+    /// The propagator over steps of length `h > 0`.
+    pub fn step(&self, h: f64) -> LinearStep {
+        let roots = match self.eigenvalues() {
+            Eigenvalues::Real(l1, l2) => {
+                let each = |lambda: f64| {
+                    let (e, phi1, phi2) = phi(Complex {
+                        re: lambda * h,
+                        im: 0.0,
+                    });
+                    (lambda, e.re, h * phi1.re, h * phi2.re)
+                };
+                Roots::Real([each(l1), each(l2)])
+            }
+            Eigenvalues::Pair { decay, omega_d } => {
+                let (e, phi1, phi2) = phi(Eigenvalues::scaled(decay, omega_d, h));
+                Roots::Complex {
+                    decay,
+                    omega_d,
+                    lambda_bar: Complex {
+                        re: -decay,
+                        im: -omega_d,
+                    },
+                    e,
+                    h_phi1: phi1.scale(h),
+                    h_phi2: phi2.scale(h),
+                }
+            }
         };
-        let (e, phi1, phi2) = phi(z);
-        LinearStep {
-            h,
-            roots: Roots::Complex {
-                decay,
-                omega_d,
-                lambda_bar: Complex {
-                    re: -decay,
-                    im: -omega_d,
-                },
-                e,
-                h_phi1: phi1.scale(h),
-                h_phi2: phi2.scale(h),
-            },
-        }
+        LinearStep { h, roots }
     }
 }
 
@@ -305,40 +326,28 @@ impl Oscillator {
     /// The propagator over steps of length `h > 0` for a forcing given by
     /// its ends' values and slopes ([`HermiteStep`]).
     pub fn hermite_step(&self, h: f64) -> HermiteStep {
-        let p = self.frequency;
-        if self.damping >= 1.0 {
-            let zeta = self.damping.max(1.0 + 1e-7);
-            let root = p * (zeta * zeta - 1.0).sqrt();
-            let each = |lambda: f64| {
-                let z = Complex {
-                    re: lambda * h,
-                    im: 0.0,
+        let roots = match self.eigenvalues() {
+            Eigenvalues::Real(l1, l2) => {
+                let each = |lambda: f64| {
+                    let z = Complex {
+                        re: lambda * h,
+                        im: 0.0,
+                    };
+                    (lambda, Weights::of(z, h))
                 };
-                (lambda, Weights::of(z, h))
-            };
-            return HermiteStep {
-                h,
-                roots: HermiteRoots::Real([each(-zeta * p + root), each(-zeta * p - root)]),
-            };
-        }
-        let decay = self.damping * p;
-        let omega_d = p * (1.0 - self.damping * self.damping).sqrt();
-        let z = Complex {
-            re: -decay * h,
-            im: omega_d * h,
-        };
-        HermiteStep {
-            h,
-            roots: HermiteRoots::Complex {
+                HermiteRoots::Real([each(l1), each(l2)])
+            }
+            Eigenvalues::Pair { decay, omega_d } => HermiteRoots::Complex {
                 decay,
                 omega_d,
                 lambda_bar: Complex {
                     re: -decay,
                     im: -omega_d,
                 },
-                weights: Weights::of(z, h),
+                weights: Weights::of(Eigenvalues::scaled(decay, omega_d, h), h),
             },
-        }
+        };
+        HermiteStep { h, roots }
     }
 }
 
