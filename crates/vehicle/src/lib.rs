@@ -23,9 +23,11 @@
 
 pub mod description;
 mod error;
+pub mod exact;
 pub mod model;
 pub mod presets;
 
 pub use description::{Axle, Body, Description};
 pub use error::VehicleError;
+pub use exact::ExactStep;
 pub use model::{Dof, Vehicle, Wheel};
