@@ -9,6 +9,9 @@ use std::sync::Arc;
 
 /// Bytes read from a part at a time.
 const READ: usize = 1 << 20;
+/// The longest record read: a sweep's row is a few hundred bytes, so a
+/// longer one is not a part's (and is not held in memory whole).
+const LONGEST: usize = 64 << 20;
 
 /// A block of a part's bytes cut at a record's end, shared (by `Arc`)
 /// between whoever writes it and the hashing thread, so that it is never
@@ -69,6 +72,16 @@ impl<R: Read> RecordBlocks<R> {
                 self.carry = bytes.split_off(end);
                 self.line = line;
                 return Ok(Some(Ok(Block { bytes, records })));
+            }
+            if bytes.len() > LONGEST {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!(
+                        "line {} runs past {} MiB without ending: not a sweep's CSV",
+                        self.line,
+                        LONGEST >> 20
+                    ),
+                ));
             }
         }
     }
@@ -216,5 +229,20 @@ mod tests {
         }
         assert!(joined == text);
         assert_eq!(lines, starts);
+    }
+
+    /// A file with no line end in its first 64 MiB is refused, not read
+    /// into memory whole.
+    #[test]
+    fn a_record_longer_than_any_row_is_refused() {
+        let endless = std::io::repeat(b'x').take(LONGEST as u64 + 2 * READ as u64);
+        let error = RecordBlocks::new(endless)
+            .next_block()
+            .err()
+            .expect("refused");
+        assert!(
+            error.to_string().contains("line 1 runs past 64 MiB"),
+            "{error}"
+        );
     }
 }
