@@ -378,6 +378,16 @@ fn shards_killed_at_random_moments_are_finished_by_resume() {
     let parts: Vec<PathBuf> = (1..=SHARDS)
         .map(|k| dir.join(format!("part-{k}.csv")))
         .collect();
+    let temporaries = || -> Vec<String> {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|name| name.ends_with(".partial"))
+            .collect()
+    };
+    // Kills that caught a shard at work leave a temporary (SIGKILL cannot
+    // be caught); the shard's next run removes it.
+    let mut caught = 0;
     for (k, part) in parts.iter().enumerate() {
         for _ in 0..10 {
             let mut child = run(k + 1, part, &[])
@@ -389,21 +399,10 @@ fn shards_killed_at_random_moments_are_finished_by_resume() {
             std::thread::sleep(std::time::Duration::from_micros(wait));
             child.kill().unwrap();
             child.wait().unwrap();
+            caught += usize::from(!temporaries().is_empty());
         }
     }
-    let temporaries = || -> Vec<String> {
-        std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|name| name.ends_with(".partial"))
-            .collect()
-    };
-    // The kills caught shards at work: they left temporaries (SIGKILL
-    // cannot be caught), which the next runs must clear.
-    assert!(
-        !temporaries().is_empty(),
-        "no kill landed while a shard ran"
-    );
+    assert!(caught > 0, "no kill of 30 landed while a shard ran");
     for (k, part) in parts.iter().enumerate() {
         let mut rounds = 0;
         loop {
