@@ -111,8 +111,11 @@ fn copy_parquet_unchecked(parts: &[PathBuf], output: &Path) {
         let mut sink =
             ParquetSink::new(&mut file, first.names.clone(), first.kinds.clone()).unwrap();
         for part in &opened {
-            part.rows(&mut |row| sink.push(row).map_err(|e| e.to_string()))
-                .unwrap();
+            part.rows(
+                &mut |row| sink.push(row).map_err(|e| e.to_string()),
+                &|why| why,
+            )
+            .unwrap();
         }
         sink.finish(&first.manifest).unwrap();
     }

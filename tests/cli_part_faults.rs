@@ -152,10 +152,13 @@ impl Study {
     fn parquet_rows(&self, k: usize) -> Vec<Vec<String>> {
         let part = ParquetPart::open(&self.parts[k - 1]).unwrap();
         let mut rows = Vec::new();
-        part.rows(&mut |row| {
-            rows.push(row.to_vec());
-            Ok(())
-        })
+        part.rows(
+            &mut |row| {
+                rows.push(row.to_vec());
+                Ok::<(), String>(())
+            },
+            &|why| why,
+        )
         .unwrap();
         rows
     }

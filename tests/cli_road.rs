@@ -246,6 +246,19 @@ fn a_start_beyond_a_random_road_is_refused_on_vehicle_start() {
         .and_then(|rest| rest.split(' ').next())
         .expect("the message names the earliest start");
     let value: f64 = earliest.parse().unwrap();
+    // The grid's reach, (2^18 − 2) points of 0.01 m over two sides, less
+    // the car behind its front axle (no envelope here).
+    assert_eq!(::road::MAX_REACH, 1310.71);
+    let length = vehicle::presets::by_name("full-car")
+        .unwrap()
+        .axles
+        .iter()
+        .map(|a| a.position)
+        .fold(0.0, f64::max);
+    assert!(
+        (value - (-1310.71 + length)).abs() <= 0.01,
+        "{value} for a car {length} m long"
+    );
     assert!(road(earliest).status.success(), "{earliest}");
     assert_eq!(road(&format!("{}", value - 0.02)).status.code(), Some(2));
 }

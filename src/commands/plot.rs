@@ -258,12 +258,14 @@ fn parquet_as_csv(path: &Path) -> Result<String, Error> {
     let part = crate::output::parquet::ParquetPart::open(path).map_err(refuse)?;
     let line = |cells: &[String]| cells.iter().map(|c| field(c)).collect::<Vec<_>>().join(",");
     let mut text = line(&part.names) + "\n";
-    part.rows(&mut |row| {
-        text.push_str(&line(row));
-        text.push('\n');
-        Ok(())
-    })
-    .map_err(|why| refuse(format!("its rows do not read ({why})")))?;
+    part.rows(
+        &mut |row| {
+            text.push_str(&line(row));
+            text.push('\n');
+            Ok(())
+        },
+        &|why| refuse(format!("its rows do not read ({why})")),
+    )?;
     Ok(text)
 }
 

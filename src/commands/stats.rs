@@ -72,15 +72,9 @@ fn read_study(path: &std::path::Path, over: &str) -> Result<Study, Error> {
     let reader = if crate::commands::sweep::is_parquet(path) {
         let part = crate::output::parquet::ParquetPart::open(path).map_err(|e| bad(&shown, e))?;
         let mut reader = StudyReader::new(&shown, part.names.clone(), over)?;
-        let mut failure = None;
-        part.rows(&mut |row| {
-            reader.add(row).map_err(|e| {
-                let message = e.to_string();
-                failure = Some(e);
-                message
-            })
-        })
-        .map_err(|e| failure.take().unwrap_or_else(|| bad(&shown, e)))?;
+        part.rows(&mut |row| reader.add(row), &|why| {
+            bad(&shown, format!("its rows do not read ({why})"))
+        })?;
         reader
     } else {
         let mut csv = csv::Reader::from_path(path).map_err(|e| bad(&shown, e.to_string()))?;

@@ -408,17 +408,23 @@ impl ParquetPart {
         })
     }
 
-    /// Calls `each` with every row, as the CSV fields it was made from.
-    pub fn rows(
+    /// Calls `each` with every row, as the CSV fields it was made from,
+    /// stopping at its first error; a row that does not read is
+    /// `unreadable`'s error.
+    pub fn rows<E>(
         &self,
-        each: &mut dyn FnMut(&[String]) -> Result<(), String>,
-    ) -> Result<(), String> {
+        each: &mut dyn FnMut(&[String]) -> Result<(), E>,
+        unreadable: &dyn Fn(String) -> E,
+    ) -> Result<(), E> {
         use parquet::file::reader::FileReader;
         use parquet::record::Field;
-        let rows = self.reader.get_row_iter(None).map_err(|e| e.to_string())?;
+        let rows = self
+            .reader
+            .get_row_iter(None)
+            .map_err(|e| unreadable(e.to_string()))?;
         let mut fields = Vec::with_capacity(self.names.len());
         for row in rows {
-            let row = row.map_err(|e| e.to_string())?;
+            let row = row.map_err(|e| unreadable(e.to_string()))?;
             fields.clear();
             for (_, value) in row.get_column_iter() {
                 fields.push(match value {
@@ -427,7 +433,7 @@ impl ParquetPart {
                     Field::Long(i) => i.to_string(),
                     Field::Double(x) => crate::config::display_number(*x),
                     Field::Str(s) => s.clone(),
-                    other => return Err(format!("holds an unexpected value {other:?}")),
+                    other => return Err(unreadable(format!("an unexpected value {other:?}"))),
                 });
             }
             each(&fields)?;

@@ -131,24 +131,15 @@ pub fn parquet_part(
     let kinds = part.kinds.clone();
     let render = |k: usize, v: &str| rendered_grid_value(kinds[k], v);
     let mut check = PartCheck::new(manifest, expected.len(), "row", render).map_err(refuse)?;
-    let mut failure: Option<Error> = None;
     let mut row = 0usize;
-    let read = part.rows(&mut |cells| {
-        row += 1;
-        let outcome = check
-            .cells_row(row, cells)
-            .map_err(refuse)
-            .and_then(|()| each(cells));
-        outcome.map_err(|e| {
-            let message = e.to_string();
-            failure = Some(e);
-            message
-        })
-    });
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    read.map_err(|why| refuse(format!("its rows do not read ({why})")))?;
+    part.rows(
+        &mut |cells| {
+            row += 1;
+            check.cells_row(row, cells).map_err(refuse)?;
+            each(cells)
+        },
+        &|why| refuse(format!("its rows do not read ({why})")),
+    )?;
     check.finish(&refuse)?;
     Ok(row)
 }

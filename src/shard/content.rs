@@ -9,9 +9,8 @@
 //!   little-endian `u64`, so that no two rows of cells hash alike.
 //!
 //! The sweep hashes as it writes ([`ContentHash`]), and a reader checking
-//! a part recomputes the same, the SHA-256 on a second thread
-//! ([`BackgroundSha`]) and a CRC-32 of each block in line, which names the
-//! lines an edit is in.
+//! a part recomputes the same; both hash on one thread of the process's
+//! own, beside the work that reads or writes the rows.
 
 use super::Manifest;
 use super::records::SharedRows;
@@ -28,8 +27,8 @@ pub const BLOCK_ROWS: usize = 4096;
 /// field before quoting, empty for a null) preceded by its length as a
 /// little-endian `u64`. Each block of [`BLOCK_ROWS`] rows also gets its
 /// CRC-32 (IEEE), which locates an edit the SHA-256 finds. The hashing is
-/// done by one thread for the whole process ([`hasher`]), fed in chunks of
-/// rows, so that a merge's reading and writing hash while it copies.
+/// done by one thread for the whole process, fed in chunks of rows, so
+/// that a merge's reading and writing hash while it copies.
 pub struct ContentHash {
     /// Rows not handed over yet, and where each ends in `buffer`.
     buffer: Vec<u8>,
@@ -107,11 +106,6 @@ impl ContentHash {
         }
     }
 
-    /// Rows so far.
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
-
     fn end_row(&mut self) {
         self.rows += 1;
         self.ends.push(self.buffer.len());
@@ -169,19 +163,15 @@ impl Hashes {
     fn take(&mut self, piece: Piece) {
         match piece {
             Piece::Header(bytes) => self.whole.update(&bytes),
-            Piece::Rows(bytes, ends) => self.rows(&bytes, 0, &ends),
+            Piece::Rows(bytes, ends) => {
+                self.whole.update(&bytes);
+                self.rows_after(&bytes, 0, &ends);
+            }
             Piece::Shared(rows, from) => {
                 self.whole.update(&rows.bytes[from..]);
                 self.rows_after(&rows.bytes, rows.header.max(from), &rows.ends);
             }
         }
-    }
-
-    /// Rows of `bytes` from `start`, ending at `ends`: into the whole hash
-    /// and their blocks.
-    fn rows(&mut self, bytes: &[u8], start: usize, ends: &[usize]) {
-        self.whole.update(&bytes[start..]);
-        self.rows_after(bytes, start, ends);
     }
 
     /// The blocks of rows of `bytes` from `start`, ending at `ends`.
@@ -214,7 +204,7 @@ impl Default for Stream {
     fn default() -> Self {
         Self {
             hashes: Arc::default(),
-            sender: hasher().map(|sender| lock(sender).clone()),
+            sender: hasher().cloned(),
         }
     }
 }
@@ -228,8 +218,8 @@ enum Job {
 
 /// The process's hashing thread, started on first use (`None` if it could
 /// not start).
-fn hasher() -> Option<&'static Mutex<SyncSender<Job>>> {
-    static HASHER: OnceLock<Option<Mutex<SyncSender<Job>>>> = OnceLock::new();
+fn hasher() -> Option<&'static SyncSender<Job>> {
+    static HASHER: OnceLock<Option<SyncSender<Job>>> = OnceLock::new();
     HASHER
         .get_or_init(|| {
             let (sender, jobs) = std::sync::mpsc::sync_channel::<Job>(4);
@@ -246,7 +236,7 @@ fn hasher() -> Option<&'static Mutex<SyncSender<Job>>> {
                     }
                 })
                 .ok()
-                .map(|_| Mutex::new(sender))
+                .map(|_| sender)
         })
         .as_ref()
 }
