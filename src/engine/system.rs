@@ -51,15 +51,15 @@ pub struct MultiAxleSystem {
     /// `k_j`.
     pub wavenumber: Vec<f64>,
     /// Each mode's index into `harmonics`.
-    harmonic_of_mode: Vec<usize>,
+    pub(super) harmonic_of_mode: Vec<usize>,
     /// The distinct `k_j`, so that each `sin k x` is evaluated once per wheel.
-    harmonics: Vec<f64>,
+    pub(super) harmonics: Vec<f64>,
     /// The wheels, front axle first.
     pub wheels: Vec<WheelCoupling>,
     /// The vehicle's `M⁻¹`, `C` and `K` (rigid road), row-major.
-    mass_inverse: Vec<f64>,
-    damping: Vec<f64>,
-    stiffness: Vec<f64>,
+    pub(super) mass_inverse: Vec<f64>,
+    pub(super) damping: Vec<f64>,
+    pub(super) stiffness: Vec<f64>,
     /// The vehicle's number of coordinates.
     pub vehicle_dofs: usize,
     /// `v`, m/s.
@@ -79,7 +79,7 @@ pub struct MultiAxleSystem {
     /// The vehicle's start away from that equilibrium (the paper's `z₀`).
     pub initial_offset: Vec<f64>,
     /// Whether the road is level everywhere.
-    flat: bool,
+    pub(super) flat: bool,
     /// How much further the deck under each wheel moves with the modes the
     /// truncation estimate adds ([`super::truncation`]); none in a run.
     pub shift: Option<std::sync::Arc<super::truncation::Probe>>,
@@ -278,7 +278,7 @@ impl MultiAxleSystem {
 
     /// The front axle's `(sin k x, cos k x)` at `t`, to be shifted to each
     /// wheel by [`Trig::set_behind`].
-    fn front_trig(&self, t: f64) -> Trig {
+    pub(super) fn front_trig(&self, t: f64) -> Trig {
         let mut front = Trig::empty();
         front.set(&self.harmonics, self.start + self.speed * t);
         front
@@ -336,7 +336,7 @@ impl MultiAxleSystem {
     /// `(g, g')` under `wheel` at `x`: the deck's `(r, r')` when it is `on`
     /// the deck (its `sin k x` shifted from the front axle's `trigs.0` into
     /// `trigs.1`), less the road ([`Self::ground`]).
-    fn ground_under(
+    pub(super) fn ground_under(
         &self,
         wheel: &WheelCoupling,
         (x, x_mid): (f64, f64),
@@ -565,7 +565,8 @@ impl MultiAxleSystem {
 /// a `sin_cos` per mode per wheel: at 8 cached, a 45-mode, nine-harmonic
 /// evaluation cost 1.8 times as much).
 /// Small, so that making one per evaluation costs next to nothing.
-struct Trig {
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Trig {
     x: f64,
     values: [(f64, f64); Trig::CACHED],
 }
@@ -573,7 +574,7 @@ struct Trig {
 impl Trig {
     const CACHED: usize = 16;
 
-    fn empty() -> Self {
+    pub(super) fn empty() -> Self {
         Self {
             x: 0.0,
             values: [(0.0, 0.0); Self::CACHED],
@@ -589,7 +590,7 @@ impl Trig {
 
     /// The values at `wheel`, at `x`, from the front axle's: shifted back by
     /// its `rotation`, `sin(a − b) = sin a cos b − cos a sin b`, and likewise.
-    fn set_behind(&mut self, front: &Trig, wheel: &WheelCoupling, x: f64) {
+    pub(super) fn set_behind(&mut self, front: &Trig, wheel: &WheelCoupling, x: f64) {
         self.x = x;
         let shifted = self
             .values
@@ -601,7 +602,7 @@ impl Trig {
         }
     }
 
-    fn get(&self, harmonic: usize, k: f64) -> (f64, f64) {
+    pub(super) fn get(&self, harmonic: usize, k: f64) -> (f64, f64) {
         match self.values.get(harmonic) {
             Some(v) => *v,
             None => (k * self.x).sin_cos(),
@@ -717,6 +718,6 @@ impl DampedSecondOrderSystem for Segment<'_> {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

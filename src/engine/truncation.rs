@@ -219,6 +219,23 @@ impl Probe {
         self.between(t, d, rate)
     }
 
+    /// `d_w''` of wheel `w` at `t`: the slope of its rate, which is linear
+    /// between samples (0 outside them).
+    pub fn shift_acceleration(&self, w: usize, t: f64) -> f64 {
+        let rate = &self.shift[w].1;
+        let n = self.t.len();
+        let after = self.after(t);
+        if after == 0 || after == n {
+            return 0.0;
+        }
+        let (ti, tk) = (self.t[after - 1], self.t[after]);
+        if tk > ti {
+            (rate[after] - rate[after - 1]) / (tk - ti)
+        } else {
+            0.0
+        }
+    }
+
     /// `(ΔW, ΔM)` at point `i` at `t`, linear between samples (the later of
     /// two samples at one instant).
     pub fn direct_at(&self, i: usize, t: f64) -> (f64, f64) {

@@ -23,6 +23,11 @@ pub enum RknError {
     )]
     TooManyRestarts { t: f64, restarts: usize },
 
+    /// An implicit step's corrections did not contract, even at its
+    /// shortest length.
+    #[error("the exponential step's interface corrections did not converge at t = {t} s")]
+    NotConverged { t: f64 },
+
     /// Inputs that cannot be integrated.
     #[error("invalid integration input: {reason}")]
     InvalidInput { reason: &'static str },

@@ -146,6 +146,28 @@ impl Surface {
         })
     }
 
+    /// The curvature `d²z/dx²` of `side` at `x` as the tyre sees it, on the
+    /// stretch that holds `x_mid` (as [`Self::at_within`]): the three-point
+    /// one-sided difference of its slope towards `x_mid`,
+    /// `(−3 s(x) + 4 s(x + δ) − s(x + 2δ)) / 2δ`, second order in `δ` (at
+    /// most 10 µm, and a quarter of the way to `x_mid`), so that it never
+    /// reads across a kink. A generated track is a cubic spline, so its
+    /// slope is smooth between the samples and the difference is exact to
+    /// `O(δ²)`; a measured one is linear between kinks, curvature 0.
+    pub fn curvature_within(&self, side: Side, x: f64, x_mid: f64) -> f64 {
+        if self.is_flat() {
+            return 0.0;
+        }
+        const LONGEST: f64 = 1e-5;
+        let room = 0.25 * (x_mid - x).abs();
+        if room == 0.0 {
+            return 0.0;
+        }
+        let delta = LONGEST.min(room) * (x_mid - x).signum();
+        let slope = |x: f64| self.at_within(side, x, x_mid).1;
+        (-3.0 * slope(x) + 4.0 * slope(x + delta) - slope(x + 2.0 * delta)) / (2.0 * delta)
+    }
+
     /// Where the road as the tyre sees it has kinks, ascending: the
     /// features' ends, and a measured track's samples (its elevation is
     /// linear between them), each shifted by half the envelope either way
