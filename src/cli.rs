@@ -329,6 +329,10 @@ else. Peaks are found on the continuous solution; each has its integration
 error, estimated against a more accurate companion pass. With neither
 solver.m nor solver.n given, the engine also picks the modes, until the
 modal truncation_estimate is within max_error/2.
+solver.integrator = \"exponential\" advances every mode and the vehicle
+exactly for a cubic-Hermite interface instead, with steps set by the vehicle
+and the road, not the highest mode (its solver.step is a fraction of
+2 pi / max(vehicle's highest frequency, load passage, lowest bridge mode)).
 
 It prints the peaks: R/(Mg) and, per output point, AFD and AFM (eqs. 18-19:
 responses over the signed static extremes under Mg) with the load positions

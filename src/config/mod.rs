@@ -148,6 +148,7 @@ struct RawSolver {
     tolerance: Option<f64>,
     max_error: Option<f64>,
     contact: Option<String>,
+    integrator: Option<String>,
 }
 
 /// The numerics of `[solver]`.
@@ -167,6 +168,9 @@ pub struct SolverConfig {
     pub series_tolerance: f64,
     /// `step` or `tolerance`: how the crossing is integrated.
     pub integration: Integration,
+    /// `integrator`: the scheme (default: exponential, unless `step`
+    /// selects RKN4 or `tolerance` the adaptive pair).
+    pub integrator: Integrator,
     /// `max_error`: the largest estimated integration error a run may
     /// report, relative to each peak (or to its unit, the static weight or
     /// extreme, when that is larger); default `1e-3`.
@@ -286,6 +290,33 @@ pub enum Integration {
     Fixed { step: f64 },
     /// `solver.tolerance`: the adaptive pair at that tolerance.
     Adaptive { tolerance: f64 },
+}
+
+/// The scheme of `solver.integrator`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// `"exponential"`: each mode and the vehicle advanced exactly for a
+    /// cubic-Hermite interface ([`crate::engine::exponential`]); its
+    /// `solver.step` is a fraction of the shortest period the interface
+    /// must resolve.
+    Exponential,
+    /// `"rkn4"`: the paper's fixed-step RKN4; its `solver.step` is a
+    /// fraction of the shortest period of the whole coupled system.
+    Rkn4,
+    /// `"adaptive"`: the RKN6(4) or Dormand-Prince pair under
+    /// `solver.tolerance`.
+    Adaptive,
+}
+
+impl Integrator {
+    /// Its `solver.integrator` value.
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Exponential => "exponential",
+            Self::Rkn4 => "rkn4",
+            Self::Adaptive => "adaptive",
+        }
+    }
 }
 
 /// The response points of `[output]`.

@@ -2,8 +2,9 @@
 //! integrator and the largest error a run may report.
 
 use super::{
-    ConfigError, Contact, DEFAULT_MAX_ERROR, DEFAULT_SERIES_TOLERANCE, Integration, MAX_HARMONIC,
-    MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number, out_of_range,
+    ConfigError, Contact, DEFAULT_MAX_ERROR, DEFAULT_SERIES_TOLERANCE, Integration, Integrator,
+    MAX_HARMONIC, MAX_MODES_PER_HARMONIC, OneOrMany, RawSolver, SolverConfig, display_number,
+    out_of_range,
 };
 
 /// The smallest `solver.max_error`: ten times the finest relative error an
@@ -90,6 +91,7 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
             Integration::Fixed { step }
         }
     };
+    let integrator = validate_integrator(solver.integrator.as_deref(), integration)?;
     let max_error = solver.max_error.unwrap_or(DEFAULT_MAX_ERROR);
     if !(max_error.is_finite() && (SMALLEST_MAX_ERROR..=1.0).contains(&max_error)) {
         return Err(out_of_range(
@@ -118,6 +120,56 @@ pub(super) fn validate_solver(solver: RawSolver) -> Result<SolverConfig, ConfigE
         modes_given,
         series_tolerance,
         integration,
+        integrator,
         max_error,
     })
+}
+
+/// `solver.integrator`, against `step` and `tolerance`: without it a
+/// tolerance selects the adaptive pair, a step RKN4, and neither the
+/// exponential scheme.
+fn validate_integrator(
+    given: Option<&str>,
+    integration: Integration,
+) -> Result<Integrator, ConfigError> {
+    let integrator = match given {
+        None => {
+            return Ok(match integration {
+                Integration::Adaptive { .. } => Integrator::Adaptive,
+                Integration::Fixed { .. } => Integrator::Rkn4,
+                // The exponential step is opt-in until it is the faster
+                // default (issue 24 stays open on it).
+                Integration::Auto => Integrator::Rkn4,
+            });
+        }
+        Some("exponential") => Integrator::Exponential,
+        Some("rkn4") => Integrator::Rkn4,
+        Some("adaptive") => Integrator::Adaptive,
+        Some(other) => {
+            return Err(out_of_range(
+                "solver.integrator",
+                format!("{other:?}"),
+                "must be \"exponential\" (exact modes and vehicle, steps set by the vehicle and the road), \"rkn4\" (fixed steps bound by the \
+                 highest mode, the default) or \"adaptive\" (the RKN6(4) pair under solver.tolerance)",
+            ));
+        }
+    };
+    match (integrator, integration) {
+        (Integrator::Adaptive, Integration::Adaptive { .. })
+        | (
+            Integrator::Exponential | Integrator::Rkn4,
+            Integration::Auto | Integration::Fixed { .. },
+        ) => Ok(integrator),
+        (Integrator::Adaptive, _) => Err(out_of_range(
+            "solver.integrator",
+            "\"adaptive\"",
+            "needs solver.tolerance (e.g. --set solver.tolerance=1e-8), and no solver.step",
+        )),
+        (_, _) => Err(out_of_range(
+            "solver.integrator",
+            format!("{:?}", integrator.key()),
+            "takes solver.step, not solver.tolerance (the tolerance is the adaptive pair's: \
+             --set solver.integrator=\"adaptive\")",
+        )),
+    }
 }

@@ -160,7 +160,7 @@ impl Crossing {
         let frequencies = vehicle.model.frequencies_hz();
         let plan = Plan::new(
             &system,
-            scenario.solver.integration,
+            (scenario.solver.integration, scenario.solver.integrator),
             &frequencies,
             vehicle.patch,
         );
@@ -355,6 +355,11 @@ impl Crossing {
             Scheme::Rkn4 => integrate_crossing(system, &RKN4, control, observer),
             Scheme::Rkn64 => integrate_crossing(system, &DEP_RKN64, control, observer),
             Scheme::Dopri54 => integrate_crossing(system, &DOPRI54, control, observer),
+            Scheme::Exponential => {
+                let step = pass.step().expect("the exponential step is fixed");
+                let substep = self.plan.substep(step);
+                super::exponential::integrate(system, step, substep, observer)
+            }
         }
     }
 

@@ -32,6 +32,8 @@ pub mod crossing;
 pub mod deck;
 mod drive;
 pub mod estimate;
+pub mod exponential;
+pub mod interface;
 mod peaks;
 pub mod plan;
 mod record;

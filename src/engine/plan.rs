@@ -34,7 +34,7 @@
 
 use super::system::MultiAxleSystem;
 use crate::Error;
-use crate::config::{DEFAULT_STEP, Integration, display_number};
+use crate::config::{DEFAULT_STEP, Integration, Integrator, display_number};
 use rkn::StepControl;
 use std::f64::consts::PI;
 
@@ -66,6 +66,9 @@ pub enum Scheme {
     Rkn64,
     /// Dormand-Prince 5(4) in Nyström form under error control (damped).
     Dopri54,
+    /// The exponential-Hermite step ([`super::exponential`]) at a fixed
+    /// step.
+    Exponential,
 }
 
 impl Scheme {
@@ -75,6 +78,7 @@ impl Scheme {
             Self::Rkn4 => rkn::tableau::RKN4.name,
             Self::Rkn64 => rkn::tableau::DEP_RKN64.name,
             Self::Dopri54 => rkn::tableau::DOPRI54.name,
+            Self::Exponential => "exponential-Hermite",
         }
     }
 }
@@ -106,8 +110,15 @@ impl Pass {
 pub struct Plan {
     /// `solver.step`, `solver.tolerance` or neither.
     pub integration: Integration,
-    /// `T_min`, the unit of `solver.step`.
+    /// `solver.integrator`.
+    pub integrator: Integrator,
+    /// `T_min`, the unit of `solver.step` under RKN4.
     pub shortest_period: f64,
+    /// `T_i = 2π / max(ω_v, k_M v, p_1)`: the shortest period the
+    /// exponential step's interface must resolve (the vehicle's own, the
+    /// passage over the highest harmonic, the lowest bridge mode), the unit
+    /// of its `solver.step`.
+    pub interface_period: f64,
     /// `ω̂`.
     pub coupled_frequency: f64,
     /// The crossing's duration.
@@ -127,7 +138,7 @@ impl Plan {
     /// `vehicle_hz` and wheel patches of half-side `patch · a`.
     pub fn new(
         system: &MultiAxleSystem,
-        integration: Integration,
+        (integration, integrator): (Integration, Integrator),
         vehicle_hz: &[f64],
         patch: f64,
     ) -> Self {
@@ -135,10 +146,25 @@ impl Plan {
         let bridge = system.p2.iter().copied().fold(0.0, f64::max).sqrt();
         let passage = system.wavenumber.iter().copied().fold(0.0, f64::max) * system.speed;
         let fastest = bridge.max(own).max(passage);
+        let lowest = system
+            .p2
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+            .sqrt();
+        let interface = own
+            .max(passage)
+            .max(if lowest.is_finite() { lowest } else { 0.0 });
         let travel = patch.clamp(1e-4, 1.0 / 64.0) * system.span / system.speed;
         Self {
             integration,
+            integrator,
             shortest_period: 2.0 * PI / fastest,
+            interface_period: 2.0 * PI
+                / interface
+                    .max(f64::MIN_POSITIVE)
+                    .min(fastest)
+                    .max(fastest * 1e-6),
             coupled_frequency: coupled_frequency(system).max(fastest),
             end_time: system.end_time(),
             coordinates: rkn::DampedSecondOrderSystem::dimension(system),
@@ -147,9 +173,47 @@ impl Plan {
         }
     }
 
+    /// The fixed pass at `step` s of the integrator: exponential steps seen
+    /// as sub-steps of at most [`Self::substep`], or RKN4 ([`Self::rkn4`]).
+    pub fn fixed(&self, step: f64) -> Pass {
+        match self.integrator {
+            Integrator::Exponential => Pass {
+                scheme: Scheme::Exponential,
+                control: StepControl::Fixed { step },
+                spacing: self.substep(step).min(self.sample_limit),
+            },
+            _ => self.rkn4(step),
+        }
+    }
+
+    /// The sub-step an exponential step of `step` s shows its observers: at
+    /// the first step at most [`DEFAULT_STEP`] of `T_min`, so that their
+    /// quintic Hermite dense output follows every retained mode as RKN4's
+    /// does.
+    ///
+    /// The count of sub-steps per step is fixed by the first step, so that
+    /// as the step halves (the companion, a refinement) its sub-steps halve
+    /// with it, and the difference from the companion measures the dense
+    /// output and the sampling too, as RKN4's does.
+    pub fn substep(&self, step: f64) -> f64 {
+        let first = self.first_step().unwrap_or(step);
+        let count = (first / (DEFAULT_STEP * self.shortest_period))
+            .ceil()
+            .max(1.0);
+        step / count
+    }
+
+    /// The step's unit: `T_i` for the exponential step, `T_min` for RKN4.
+    pub fn step_unit(&self) -> f64 {
+        match self.integrator {
+            Integrator::Exponential => self.interface_period,
+            _ => self.shortest_period,
+        }
+    }
+
     /// The fixed RKN4 pass at `step` s, sampled at its steps' ends (and
     /// more densely where the patch's travel needs).
-    pub fn fixed(&self, step: f64) -> Pass {
+    pub fn rkn4(&self, step: f64) -> Pass {
         Pass {
             scheme: Scheme::Rkn4,
             control: StepControl::Fixed { step },
@@ -168,7 +232,7 @@ impl Plan {
     /// on the dense output, so the difference from the run measures the
     /// integration alone.
     pub fn companion(&self, step: f64) -> Pass {
-        if self.damped {
+        if self.integrator == Integrator::Exponential || self.damped {
             return self.fixed(0.5 * step);
         }
         Pass {
@@ -184,6 +248,13 @@ impl Plan {
     pub fn first_step(&self) -> Result<f64, Error> {
         let stable = STEP_LIMIT / self.coupled_frequency;
         let fewest = self.end_time / MIN_STEPS;
+        if self.integrator == Integrator::Exponential {
+            let fraction = match self.integration {
+                Integration::Fixed { step } => step,
+                _ => DEFAULT_STEP,
+            };
+            return Ok((fraction * self.interface_period).min(fewest));
+        }
         match self.integration {
             Integration::Fixed { step } => {
                 let h = (step * self.shortest_period).min(fewest);
@@ -247,7 +318,7 @@ impl Plan {
     /// `step` s as a fraction of `T_min`.
     pub fn fraction(&self, step: f64) -> f64 {
         // To 12 digits: `0.1 T / T` reads 0.1, as the user would give it.
-        let exact = step / self.shortest_period;
+        let exact = step / self.step_unit();
         format!("{exact:.11e}").parse().unwrap_or(exact)
     }
 

@@ -127,7 +127,7 @@ impl Crossing {
             let next = self.plan.cost_of(0.5 * step);
             if holds || given || next.is_err() {
                 let discretisation = Discretisation {
-                    scheme: Scheme::Rkn4,
+                    scheme: self.plan.fixed(step).scheme,
                     step: Some(step),
                     step_fraction: Some(self.plan.fraction(step)),
                     tolerance: None,
@@ -165,7 +165,7 @@ impl Crossing {
     /// the static lines' bounds and the resolution floor.
     pub fn single_pass(&self, step: f64) -> Result<CrossingRun, Error> {
         let h = step * self.plan.shortest_period;
-        let pass = self.pass(self.plan.fixed(h), None)?;
+        let pass = self.pass(self.plan.rkn4(h), None)?;
         let estimate = Estimate::new(self, &pass, &pass, 0.0);
         let discretisation = Discretisation {
             scheme: Scheme::Rkn4,

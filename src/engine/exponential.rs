@@ -1,0 +1,495 @@
+//! The exponential-Hermite step: over a step `[t_n, t_n + H]` the
+//! interface ([`super::interface`]) is the cubic Hermite interpolant of its
+//! end values and slopes, `P(s) = P_n + P_n' s + c_2 s² + c_3 s³` with
+//! `c_2 = (3Δ/H − 2P_n' − P'_{n+1})/H`, `c_3 = (P_n' + P'_{n+1} − 2Δ/H)/H²`,
+//! and both sides are advanced exactly for it:
+//!
+//! - each mode `Φ_j'' + 2ζ_j p_j Φ_j' + p_j² Φ_j = P_j(s)` by the
+//!   φ-functions of the damped oscillator ([`rkn::oscillator::HermiteStep`];
+//!   Nigam & Jennings, *Bull. Seism. Soc. Am.* 59 (1969) 909, taken to cubic
+//!   order; Hochbruck & Ostermann, *Acta Numerica* 19 (2010) 209);
+//! - the vehicle on its rigid-road dynamics `x' = A x + [0; M⁻¹] u(s)`,
+//!   `u = Σ_w e_w (k_w g_w + c_w g_w')` (a cubic), by the first block row
+//!   of one exponential (Van Loan, *IEEE Trans. Autom. Control* 23 (1978)
+//!   395), `x(s) = e^{As} x(0) + Σ_{j≤3} G_j u⁽ʲ⁾(0)`.
+//!
+//! The end values are implicit: they are predicted from the start's
+//! derivatives and corrected by re-evaluating the interface at the end
+//! state until it moves less than [`CONVERGED`] of the wheels' mean load
+//! (`../shared/INTEGRATOR.md`'s prototype: each correction shrank the
+//! error about 100 times). A step whose corrections do not contract is
+//! split in two.
+//!
+//! The step is set by what the interface must resolve, not by the highest
+//! mode. Its observers see it as sub-steps of at most the RKN4 step's
+//! length, whose ends are exact propagations of the same cubic: the
+//! samplers, peaks and contact events read them unchanged, through their
+//! quintic Hermite dense output (`rkn::dense`). No step straddles a span of
+//! [`MultiAxleSystem::segments`] or a contact switch.
+
+use super::drive::{CrossingEnd, CrossingObserver, MAX_SWITCHES};
+use super::interface::Interface;
+use super::system::{MultiAxleSystem, Span};
+use nalgebra::DMatrix;
+use rkn::oscillator::{HermiteStep, Oscillator};
+use rkn::{DampedSecondOrderSystem, Flow, RknError, Step};
+
+/// The corrections stop once the interface moves less than this share of
+/// the wheels' mean static load.
+pub const CONVERGED: f64 = 1e-12;
+/// The most corrections one step takes before it is split.
+pub const MAX_CORRECTIONS: usize = 12;
+/// A correction that shrinks the change less than this factor does not
+/// contract: the step is split.
+const CONTRACTION: f64 = 0.5;
+
+/// The exact propagators over one sub-step length.
+struct Propagator {
+    /// Each mode's φ-function step.
+    modes: Vec<HermiteStep>,
+    /// `e^{As}`, `2n × 2n`, row-major.
+    transition: Vec<f64>,
+    /// `G_0 … G_3`, each `2n × n`, row-major.
+    inputs: [Vec<f64>; 4],
+}
+
+impl Propagator {
+    fn new(system: &MultiAxleSystem, s: f64) -> Self {
+        let modes = system
+            .p2
+            .iter()
+            .zip(&system.two_zeta_p)
+            .map(|(&p2, &c)| {
+                let p = p2.sqrt();
+                Oscillator {
+                    frequency: p,
+                    damping: c / (2.0 * p),
+                }
+                .hermite_step(s)
+            })
+            .collect();
+        let (transition, inputs) = vehicle_propagator(system, s);
+        Self {
+            modes,
+            transition,
+            inputs,
+        }
+    }
+}
+
+/// `e^{As}` and `G_j` of the vehicle, `A = [0, I; −M⁻¹K, −M⁻¹C]`, from
+/// `exp(Z s)` with `Z = [A, B, 0, 0, 0; 0, 0, I, 0, 0; …; 0, 0, 0, 0, 0]`,
+/// `B = [0; M⁻¹]` ([`vehicle::exact`] does the same per wheel).
+fn vehicle_propagator(system: &MultiAxleSystem, s: f64) -> (Vec<f64>, [Vec<f64>; 4]) {
+    let n = system.vehicle_dofs;
+    if n == 0 {
+        return (Vec::new(), std::array::from_fn(|_| Vec::new()));
+    }
+    let states = 2 * n;
+    let size = states + 4 * n;
+    let mut z = DMatrix::<f64>::zeros(size, size);
+    for i in 0..n {
+        z[(i, n + i)] = s;
+        for c in 0..n {
+            let m_inv_k: f64 = (0..n)
+                .map(|l| system.mass_inverse[i * n + l] * system.stiffness[l * n + c])
+                .sum();
+            let m_inv_c: f64 = (0..n)
+                .map(|l| system.mass_inverse[i * n + l] * system.damping[l * n + c])
+                .sum();
+            z[(n + i, c)] = -m_inv_k * s;
+            z[(n + i, n + c)] = -m_inv_c * s;
+            z[(n + i, states + c)] = system.mass_inverse[i * n + c] * s;
+        }
+    }
+    for j in 0..3 {
+        for i in 0..n {
+            z[(states + j * n + i, states + (j + 1) * n + i)] = s;
+        }
+    }
+    let e = z.exp();
+    let rows = |col: usize, width: usize| -> Vec<f64> {
+        (0..states)
+            .flat_map(|r| (0..width).map(move |c| (r, col + c)))
+            .map(|(r, c)| e[(r, c)])
+            .collect()
+    };
+    let transition = rows(0, states);
+    let inputs = std::array::from_fn(|j| rows(states + j * n, n));
+    (transition, inputs)
+}
+
+/// A cubic `Σ c_k s^k` from its ends' values and slopes over `H`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Cubic([f64; 4]);
+
+impl Cubic {
+    fn hermite(start: [f64; 2], end: [f64; 2], h: f64) -> Self {
+        let chord = (end[0] - start[0]) / h;
+        Self([
+            start[0],
+            start[1],
+            (3.0 * chord - 2.0 * start[1] - end[1]) / h,
+            (start[1] + end[1] - 2.0 * chord) / (h * h),
+        ])
+    }
+
+    /// `(P, P', P'', P''')` at `s`.
+    fn at(&self, s: f64) -> [f64; 4] {
+        let [c0, c1, c2, c3] = self.0;
+        [
+            c0 + s * (c1 + s * (c2 + s * c3)),
+            c1 + s * (2.0 * c2 + 3.0 * s * c3),
+            2.0 * c2 + 6.0 * s * c3,
+            6.0 * c3,
+        ]
+    }
+}
+
+/// Scratch for one span's steps.
+struct Stepper<'a> {
+    system: &'a MultiAxleSystem,
+    span: Span<'a>,
+    /// Over one sub-step.
+    propagator: Propagator,
+    /// Over whole steps, by their count of sub-steps: the corrections need
+    /// only the end.
+    whole: Vec<(usize, Propagator)>,
+    /// The sub-step, s.
+    sub: f64,
+    ground: Vec<Cubic>,
+    modal: Vec<Cubic>,
+    /// The sub-steps' end states `[q, v]`, one per node.
+    nodes: Vec<f64>,
+    end: Interface,
+    trial: Interface,
+    load_scale: f64,
+}
+
+impl<'a> Stepper<'a> {
+    /// The states at the ends of `count` sub-steps from `(q, v)` under the
+    /// interface going from `start` to `end`, into `nodes`.
+    fn propagate(
+        &mut self,
+        (q, v): (&[f64], &[f64]),
+        start: &Interface,
+        end: &Interface,
+        count: usize,
+    ) {
+        self.fit(start, end, count);
+        self.sub_steps((q, v), count);
+    }
+
+    /// The interface's cubics over `count` sub-steps.
+    fn fit(&mut self, start: &Interface, end: &Interface, count: usize) {
+        let h = count as f64 * self.sub;
+        for (c, (a, b)) in self
+            .ground
+            .iter_mut()
+            .zip(start.ground.iter().zip(&end.ground))
+        {
+            *c = Cubic::hermite(*a, *b, h);
+        }
+        for (c, (a, b)) in self
+            .modal
+            .iter_mut()
+            .zip(start.modal.iter().zip(&end.modal))
+        {
+            *c = Cubic::hermite(*a, *b, h);
+        }
+    }
+
+    /// The state after the whole step of `count` sub-steps from `(q, v)` on
+    /// the fitted cubics, into `end`.
+    fn whole_step(&mut self, (q, v): (&[f64], &[f64]), count: usize, end: &mut [f64]) {
+        if !self.whole.iter().any(|(c, _)| *c == count) {
+            let h = count as f64 * self.sub;
+            self.whole.push((count, Propagator::new(self.system, h)));
+        }
+        let dim = q.len();
+        let mut start = std::mem::take(&mut self.nodes);
+        start.clear();
+        start.extend_from_slice(q);
+        start.extend_from_slice(v);
+        let (_, propagator) = self
+            .whole
+            .iter()
+            .find(|(c, _)| *c == count)
+            .expect("made above");
+        let h = count as f64 * self.sub;
+        for (j, (step, cubic)) in propagator.modes.iter().zip(&self.modal).enumerate() {
+            let (a, b) = (cubic.at(0.0), cubic.at(h));
+            let (x, dx) = step.advance((q[j], v[j]), (a[0], a[1]), (b[0], b[1]));
+            end[j] = x;
+            end[dim + j] = dx;
+        }
+        advance_vehicle(self.system, propagator, &self.ground, &start, end, 0.0);
+        self.nodes = start;
+    }
+
+    /// The nodes of `count` sub-steps from `(q, v)` on the fitted cubics.
+    fn sub_steps(&mut self, (q, v): (&[f64], &[f64]), count: usize) {
+        let system = self.system;
+        let (n, nv) = (system.modes(), system.vehicle_dofs);
+        let dim = n + nv;
+        let mut nodes = std::mem::take(&mut self.nodes);
+        nodes.resize(2 * dim * (count + 1), 0.0);
+        nodes[..dim].copy_from_slice(q);
+        nodes[dim..2 * dim].copy_from_slice(v);
+        for i in 0..count {
+            let (s0, s1) = (i as f64 * self.sub, (i + 1) as f64 * self.sub);
+            let (done, rest) = nodes.split_at_mut(2 * dim * (i + 1));
+            let from = &done[2 * dim * i..];
+            let to = &mut rest[..2 * dim];
+            for (j, (step, cubic)) in self.propagator.modes.iter().zip(&self.modal).enumerate() {
+                let (a, b) = (cubic.at(s0), cubic.at(s1));
+                let (x, dx) = step.advance((from[j], from[dim + j]), (a[0], a[1]), (b[0], b[1]));
+                to[j] = x;
+                to[dim + j] = dx;
+            }
+            advance_vehicle(system, &self.propagator, &self.ground, from, to, s0);
+        }
+        self.nodes = nodes;
+    }
+
+    /// One step of `count` sub-steps from `(q, v)` at `t` with interface
+    /// `start`: the converged end interface is left in `self.end`, the
+    /// nodes in `self.nodes`. `false` when the corrections do not contract.
+    fn step(&mut self, t: f64, (q, v): (&[f64], &[f64]), start: &Interface, count: usize) -> bool {
+        let h = count as f64 * self.sub;
+        let t_end = t + h;
+        predict(start, h, &mut self.end);
+        let dim = q.len();
+        let mut last_change = f64::INFINITY;
+        let mut state = vec![0.0; 2 * dim];
+        for _ in 0..MAX_CORRECTIONS {
+            let end = std::mem::take(&mut self.end);
+            self.fit(start, &end, count);
+            self.whole_step((q, v), count, &mut state);
+            let (qe, ve) = state.split_at(dim);
+            let mut trial = std::mem::take(&mut self.trial);
+            self.system
+                .interface(&self.span, t_end, (qe, ve), &mut trial);
+            // A perturbation pass carries no static load: its own forces
+            // are the scale.
+            let largest = trial.force.iter().map(|f| f[0].abs()).fold(0.0, f64::max);
+            let change = trial.change_from(&end, self.system, h, self.load_scale.max(largest));
+            self.trial = end;
+            self.end = trial;
+            if change <= CONVERGED || change.is_nan() && largest == 0.0 {
+                let end = std::mem::take(&mut self.end);
+                self.propagate((q, v), start, &end, count);
+                self.end = end;
+                return true;
+            }
+            if change > CONTRACTION * last_change && last_change.is_finite() {
+                return false;
+            }
+            last_change = change;
+        }
+        false
+    }
+}
+
+/// The vehicle over one propagator's length from `from` at `s0` into `to`.
+fn advance_vehicle(
+    system: &MultiAxleSystem,
+    p: &Propagator,
+    ground: &[Cubic],
+    from: &[f64],
+    to: &mut [f64],
+    s0: f64,
+) {
+    let (n, nv) = (system.modes(), system.vehicle_dofs);
+    if nv == 0 {
+        return;
+    }
+    let dim = n + nv;
+    let mut state = [0.0; 2 * super::MAX_VEHICLE_DOFS];
+    let state = &mut state[..2 * nv];
+    state[..nv].copy_from_slice(&from[n..dim]);
+    state[nv..].copy_from_slice(&from[dim + n..2 * dim]);
+    let mut input = [[0.0; super::MAX_VEHICLE_DOFS]; 4];
+    for (wheel, cubic) in system.wheels.iter().zip(ground) {
+        let g = cubic.at(s0);
+        for (j, u) in input.iter_mut().enumerate() {
+            let next = if j < 3 { g[j + 1] } else { 0.0 };
+            let pull = wheel.stiffness * g[j] + wheel.damping * next;
+            for (u, e) in u.iter_mut().zip(&wheel.contact) {
+                *u += e * pull;
+            }
+        }
+    }
+    for r in 0..2 * nv {
+        let mut x = super::system::dot(&p.transition[r * 2 * nv..(r + 1) * 2 * nv], state);
+        for (g, u) in p.inputs.iter().zip(&input) {
+            x += super::system::dot(&g[r * nv..(r + 1) * nv], &u[..nv]);
+        }
+        let (part, index) = if r < nv { (0, r) } else { (dim, r - nv) };
+        to[part + n + index] = x;
+    }
+}
+
+/// The end interface predicted from the start's: forces and grounds by
+/// their Taylor expansion to the start's known slopes.
+fn predict(start: &Interface, h: f64, out: &mut Interface) {
+    out.clone_from(start);
+    for g in &mut out.ground {
+        g[0] += h * g[1];
+    }
+    for f in &mut out.force {
+        f[0] += h * f[1];
+    }
+    for m in &mut out.modal {
+        m[0] += h * m[1];
+    }
+}
+
+/// Integrates `system` from rest as [`super::integrate_crossing`] does, by
+/// exponential-Hermite steps of about `step` s seen as sub-steps of at most
+/// `substep` s.
+pub fn integrate(
+    system: &MultiAxleSystem,
+    step: f64,
+    substep: f64,
+    observer: &mut impl CrossingObserver,
+) -> Result<CrossingEnd, RknError> {
+    if !(step.is_finite() && step > 0.0 && substep.is_finite() && substep > 0.0) {
+        return Err(RknError::InvalidInput {
+            reason: "the exponential step and its sub-step must be positive and finite",
+        });
+    }
+    let dimension = system.dimension();
+    let (mut q, mut v) = (vec![0.0; dimension], vec![0.0; dimension]);
+    q[system.modes()..].copy_from_slice(&system.initial);
+    let (mut accepted, mut switches) = (0, 0);
+    for (t0, t1, on) in system.segments() {
+        let mut start = t0;
+        loop {
+            observer.begins(start);
+            let flying = observer.flying();
+            let span = Span {
+                on: &on,
+                flying: &flying,
+                mid: 0.5 * (start + t1),
+            };
+            let (steps, stopped) = integrate_span(
+                system,
+                span,
+                (start, t1),
+                (&mut q, &mut v),
+                (step, substep),
+                observer,
+            )?;
+            accepted += steps;
+            if let Some(restart) = observer.take_restart() {
+                switches += 1;
+                if switches > MAX_SWITCHES {
+                    return Err(RknError::TooManyRestarts {
+                        t: restart.t,
+                        restarts: MAX_SWITCHES,
+                    });
+                }
+                (q, v, start) = (restart.q, restart.v, restart.t);
+                continue;
+            }
+            if stopped {
+                return Ok(CrossingEnd { q, v, accepted });
+            }
+            break;
+        }
+    }
+    Ok(CrossingEnd { q, v, accepted })
+}
+
+/// One span `[t0, t1]`: `(steps taken, stopped by the observer)`, the
+/// state left in `(q, v)`.
+fn integrate_span(
+    system: &MultiAxleSystem,
+    span: Span<'_>,
+    (t0, t1): (f64, f64),
+    (q, v): (&mut Vec<f64>, &mut Vec<f64>),
+    (step, substep): (f64, f64),
+    observer: &mut impl CrossingObserver,
+) -> Result<(usize, bool), RknError> {
+    let length = t1 - t0;
+    if length <= 0.0 {
+        return Ok((0, false));
+    }
+    let subs = (length / substep).ceil().max(1.0) as usize;
+    let sub = length / subs as f64;
+    let mut per_step = ((step / sub).round() as usize).clamp(1, subs);
+    let weight: f64 = system.wheels.iter().map(|w| w.static_load.abs()).sum();
+    let mut stepper = Stepper {
+        system,
+        span,
+        propagator: Propagator::new(system, sub),
+        whole: Vec::new(),
+        sub,
+        ground: vec![Cubic::default(); system.wheels.len()],
+        modal: vec![Cubic::default(); system.modes()],
+        nodes: Vec::new(),
+        end: Interface::new(system),
+        trial: Interface::new(system),
+        load_scale: weight / system.wheels.len().max(1) as f64,
+    };
+    let dim = q.len();
+    let mut here = Interface::new(system);
+    system.interface(&span, t0, (q, v), &mut here);
+    let mut a0 = vec![0.0; dim];
+    system.accel_with(&span, t0, q, v, &mut a0);
+    let mut a1 = vec![0.0; dim];
+    let (mut done, mut steps) = (0, 0);
+    while done < subs {
+        let count = per_step.min(subs - done);
+        let t = t0 + done as f64 * sub;
+        if !stepper.step(t, (q, v), &here, count) {
+            if count == 1 {
+                return Err(RknError::NotConverged { t });
+            }
+            per_step = count / 2;
+            continue;
+        }
+        steps += 1;
+        for i in 1..=count {
+            let node = &stepper.nodes[2 * dim * i..2 * dim * (i + 1)];
+            let prior = &stepper.nodes[2 * dim * (i - 1)..2 * dim * i];
+            let at = if done + i == subs {
+                t1
+            } else {
+                t0 + (done + i) as f64 * sub
+            };
+            let before = if done + i == 1 {
+                t0
+            } else {
+                t0 + (done + i - 1) as f64 * sub
+            };
+            system.accel_with(&span, at, &node[..dim], &node[dim..], &mut a1);
+            if a1.iter().chain(node).any(|x| !x.is_finite()) {
+                return Err(RknError::NonFinite { t: at });
+            }
+            let flow = observer.observe(&Step {
+                t0: before,
+                t1: at,
+                q0: &prior[..dim],
+                v0: &prior[dim..],
+                a0: &a0,
+                q1: &node[..dim],
+                v1: &node[dim..],
+                a1: &a1,
+            });
+            std::mem::swap(&mut a0, &mut a1);
+            if flow == Flow::Stop {
+                q.copy_from_slice(&node[..dim]);
+                v.copy_from_slice(&node[dim..]);
+                return Ok((steps, true));
+            }
+        }
+        let last = &stepper.nodes[2 * dim * count..2 * dim * (count + 1)];
+        q.copy_from_slice(&last[..dim]);
+        v.copy_from_slice(&last[dim..]);
+        std::mem::swap(&mut here, &mut stepper.end);
+        done += count;
+    }
+    Ok((steps, false))
+}
