@@ -44,9 +44,10 @@ fn bench_road(c: &mut Criterion) {
     exponential.push("solver.integrator=\"exponential\"".to_string());
     let scenario_exp = config::load(&path, &exponential).unwrap();
     let crossing_exp = setup::crossing(&scenario_exp).unwrap();
-    c.bench_function("road/tractor_semitrailer_class_b_15_modes_run_exponential", |b| {
-        b.iter(|| black_box(&crossing_exp).run(None, 1e-3).unwrap())
-    });
+    c.bench_function(
+        "road/tractor_semitrailer_class_b_15_modes_run_exponential",
+        |b| b.iter(|| black_box(&crossing_exp).run(None, 1e-3).unwrap()),
+    );
     c.bench_function("road/tractor_semitrailer_class_b_15_modes_setup", |b| {
         b.iter(|| setup::crossing(black_box(&scenario)).unwrap())
     });
