@@ -69,13 +69,16 @@ fn every_peak_agrees_with_the_adaptive_pair_within_the_estimates() {
         "road.class=\"B\"",
         "road.envelope=0.24",
     ];
-    let cases: [(&str, &[&str]); 3] = [
+    let cases: [(&str, &[&str]); 6] = [
         ("configs/vehicles/tractor-semitrailer.toml", &[]),
         ("configs/vehicles/tractor-semitrailer.toml", &rough),
         (
             "configs/vehicles/two-axle-truck.toml",
             &["bridge.damping=0.02"],
         ),
+        ("configs/paper/fig11.toml", &[]),
+        ("configs/paper/fig11.toml", &["solver.n=1"]),
+        ("configs/verification/fig11-unilateral.toml", &[]),
     ];
     for (path, extra) in cases {
         let exponential = run(path, &with(&[EXPONENTIAL], extra));

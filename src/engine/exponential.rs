@@ -40,8 +40,15 @@ pub const CONVERGED: f64 = 1e-12;
 /// The most corrections one step takes before it is split.
 pub const MAX_CORRECTIONS: usize = 12;
 /// A correction that shrinks the change less than this factor does not
-/// contract: the step is split.
+/// contract: the interface is solved for directly.
 const CONTRACTION: f64 = 0.5;
+/// A direct solve is accepted when its result maps to itself within this
+/// share of the load scale (the differences' rounding allows less than
+/// [`CONVERGED`]).
+const SOLVED: f64 = 1e-10;
+/// Newton steps on one Jacobian: its differences' rounding leaves each
+/// about `10⁻⁶` of the last one's residual.
+const NEWTON_ITERATIONS: usize = 4;
 
 /// The exact propagators over one sub-step length.
 struct Propagator {
@@ -163,6 +170,8 @@ struct Stepper<'a> {
     nodes: Vec<f64>,
     end: Interface,
     trial: Interface,
+    /// Scratch for an end state `[q, v]`.
+    state: Vec<f64>,
     load_scale: f64,
 }
 
@@ -254,40 +263,157 @@ impl<'a> Stepper<'a> {
 
     /// One step of `count` sub-steps from `(q, v)` at `t` with interface
     /// `start`: the converged end interface is left in `self.end`, the
-    /// nodes in `self.nodes`. `false` when the corrections do not contract.
+    /// nodes in `self.nodes`. `false` when neither the corrections nor the
+    /// direct solve converge.
     fn step(&mut self, t: f64, (q, v): (&[f64], &[f64]), start: &Interface, count: usize) -> bool {
         let h = count as f64 * self.sub;
-        let t_end = t + h;
         predict(start, h, &mut self.end);
-        let dim = q.len();
         let mut last_change = f64::INFINITY;
-        let mut state = vec![0.0; 2 * dim];
+        let mut converged = false;
         for _ in 0..MAX_CORRECTIONS {
-            let end = std::mem::take(&mut self.end);
-            self.fit(start, &end, count);
-            self.whole_step((q, v), count, &mut state);
-            let (qe, ve) = state.split_at(dim);
-            let mut trial = std::mem::take(&mut self.trial);
-            self.system
-                .interface(&self.span, t_end, (qe, ve), &mut trial);
-            // A perturbation pass carries no static load: its own forces
-            // are the scale.
-            let largest = trial.force.iter().map(|f| f[0].abs()).fold(0.0, f64::max);
-            let change = trial.change_from(&end, self.system, h, self.load_scale.max(largest));
-            self.trial = end;
-            self.end = trial;
-            if change <= CONVERGED || change.is_nan() && largest == 0.0 {
-                let end = std::mem::take(&mut self.end);
-                self.propagate((q, v), start, &end, count);
-                self.end = end;
-                return true;
+            let change = self.correct(t + h, (q, v), start, count);
+            if change <= CONVERGED {
+                converged = true;
+                break;
             }
-            if change > CONTRACTION * last_change && last_change.is_finite() {
-                return false;
+            if change > CONTRACTION * last_change {
+                break;
             }
             last_change = change;
         }
+        if !converged {
+            converged = self.solve_directly(t + h, (q, v), start, count);
+        }
+        if converged {
+            let end = std::mem::take(&mut self.end);
+            self.propagate((q, v), start, &end, count);
+            self.end = end;
+        }
+        converged
+    }
+
+    /// One correction: the end interface re-evaluated at the end state the
+    /// current one gives, into `self.end`; how far it moved, as a share of
+    /// the load scale (0 for a pass without loads that stays at rest).
+    fn correct(
+        &mut self,
+        t_end: f64,
+        (q, v): (&[f64], &[f64]),
+        start: &Interface,
+        count: usize,
+    ) -> f64 {
+        let h = count as f64 * self.sub;
+        let end = std::mem::take(&mut self.end);
+        let mut trial = std::mem::take(&mut self.trial);
+        self.map(t_end, (q, v), (start, &end), count, &mut trial);
+        // A perturbation pass carries no static load: its own forces are
+        // the scale.
+        let largest = trial.force.iter().map(|f| f[0].abs()).fold(0.0, f64::max);
+        let scale = self.load_scale.max(largest);
+        let change = if scale > 0.0 {
+            trial.change_from(&end, self.system, h, scale)
+        } else {
+            0.0
+        };
+        self.trial = end;
+        self.end = trial;
+        change
+    }
+
+    /// The interface at the end state that `start` and `end` give, into
+    /// `out`.
+    fn map(
+        &mut self,
+        t_end: f64,
+        (q, v): (&[f64], &[f64]),
+        (start, end): (&Interface, &Interface),
+        count: usize,
+        out: &mut Interface,
+    ) {
+        let dim = q.len();
+        let mut state = std::mem::take(&mut self.state);
+        state.resize(2 * dim, 0.0);
+        self.fit(start, end, count);
+        self.whole_step((q, v), count, &mut state);
+        let (qe, ve) = state.split_at(dim);
+        self.system.interface(&self.span, t_end, (qe, ve), out);
+        self.state = state;
+    }
+
+    /// The end interface as the fixed point of [`Self::map`], which is
+    /// affine in each wheel's `(g, g', F, F')` (the modal loads follow from
+    /// the forces): Newton's step with the Jacobian by differences is exact
+    /// up to rounding. For couplings too stiff for the corrections to
+    /// contract (`../shared/INTEGRATOR.md`: "solve the interface system
+    /// directly"). `true` when its result maps to itself.
+    fn solve_directly(
+        &mut self,
+        t_end: f64,
+        (q, v): (&[f64], &[f64]),
+        start: &Interface,
+        count: usize,
+    ) -> bool {
+        let h = count as f64 * self.sub;
+        let template = self.end.clone();
+        let z0 = template.packed();
+        let m = z0.len();
+        let mut image = template.clone();
+        let mut guess = template.clone();
+        self.map(t_end, (q, v), (start, &template), count, &mut image);
+        let t0 = image.packed();
+        let largest = template
+            .force
+            .iter()
+            .map(|f| f[0].abs())
+            .fold(0.0, f64::max);
+        let steps = self.perturbations(h, self.load_scale.max(largest));
+        let mut jacobian = DMatrix::<f64>::zeros(m, m);
+        for i in 0..m {
+            let mut z = z0.clone();
+            z[i] += steps[i];
+            guess.unpack(&z, self.system, &self.span);
+            self.map(t_end, (q, v), (start, &guess), count, &mut image);
+            for (r, (a, b)) in image.packed().iter().zip(&t0).enumerate() {
+                jacobian[(r, i)] = (a - b) / steps[i];
+            }
+        }
+        let lu = (DMatrix::<f64>::identity(m, m) - jacobian).lu();
+        let (mut z, mut mapped) = (z0, t0);
+        for _ in 0..NEWTON_ITERATIONS {
+            let residual =
+                nalgebra::DVector::from_iterator(m, mapped.iter().zip(&z).map(|(a, b)| a - b));
+            let Some(delta) = lu.solve(&residual) else {
+                return false;
+            };
+            for (zi, d) in z.iter_mut().zip(delta.iter()) {
+                *zi += d;
+            }
+            guess.unpack(&z, self.system, &self.span);
+            self.end = guess.clone();
+            if self.correct(t_end, (q, v), start, count) <= SOLVED {
+                return true;
+            }
+            mapped = self.end.packed();
+        }
         false
+    }
+
+    /// Each packed component's difference step: a millionth of the force
+    /// `scale`, through the tyre for the ground, over `h` for rates.
+    fn perturbations(&self, h: f64, scale: f64) -> Vec<f64> {
+        let force = 1e-6 * scale.max(f64::MIN_POSITIVE);
+        self.system
+            .wheels
+            .iter()
+            .flat_map(|wheel| {
+                let ground = if wheel.stiffness > 0.0 {
+                    force / wheel.stiffness
+                } else {
+                    1e-9
+                };
+                [ground, ground / h, force, force / h]
+            })
+            .collect()
     }
 }
 
@@ -431,6 +557,7 @@ fn integrate_span(
         nodes: Vec::new(),
         end: Interface::new(system),
         trial: Interface::new(system),
+        state: Vec::new(),
         load_scale: weight / system.wheels.len().max(1) as f64,
     };
     let dim = q.len();

@@ -62,6 +62,42 @@ impl Interface {
     }
 }
 
+impl Interface {
+    /// Each wheel's `(g, g', F, F')`, in wheel order.
+    pub fn packed(&self) -> Vec<f64> {
+        self.ground
+            .iter()
+            .zip(&self.force)
+            .flat_map(|(g, f)| [g[0], g[1], f[0], f[1]])
+            .collect()
+    }
+
+    /// Sets each wheel's `(g, g', F, F')` from `z` ([`Self::packed`]) and
+    /// the modal loads from the forces, at the wheels' positions this
+    /// interface was evaluated at.
+    pub fn unpack(&mut self, z: &[f64], system: &MultiAxleSystem, span: &Span<'_>) {
+        for (w, chunk) in z.chunks_exact(4).enumerate() {
+            self.ground[w] = [chunk[0], chunk[1]];
+            self.force[w] = [chunk[2], chunk[3]];
+        }
+        for m in &mut self.modal {
+            *m = [0.0; 2];
+        }
+        for (w, wheel) in system.wheels.iter().enumerate() {
+            if span.flies(w) || !span.on[w] {
+                continue;
+            }
+            let [force, rate] = self.force[w];
+            for (j, m) in self.modal.iter_mut().enumerate() {
+                let k = system.wavenumber[j];
+                let (s, c) = self.trig[w].get(system.harmonic_of_mode[j], k);
+                m[0] += wheel.load[j] * s * force;
+                m[1] += wheel.load[j] * (system.speed * k * c * force + s * rate);
+            }
+        }
+    }
+}
+
 impl MultiAxleSystem {
     /// The interface at `t` over `span` from the state `(q, v)`, into `out`.
     pub fn interface(
