@@ -114,10 +114,11 @@ pub struct Plan {
     pub integrator: Integrator,
     /// `T_min`, the unit of `solver.step` under RKN4.
     pub shortest_period: f64,
-    /// `T_i = 2π / max(ω_v, k_M v, p_1)`: the shortest period the
-    /// exponential step's interface must resolve (the vehicle's own, the
-    /// passage over the highest harmonic, the lowest bridge mode), the unit
-    /// of its `solver.step`.
+    /// `T_i = 2π / max(ω_v, k_M v, p_1, 2π v/(ℓ_f + L))`: the shortest
+    /// period the exponential step's interface must resolve (the vehicle's
+    /// own, the passage over the highest harmonic, the lowest bridge mode,
+    /// and the passage over the shortest road feature as the tyre's
+    /// envelope `L` sees it), the unit of its `solver.step`.
     pub interface_period: f64,
     /// `ω̂`.
     pub coupled_frequency: f64,
@@ -154,7 +155,8 @@ impl Plan {
             .sqrt();
         let interface = own
             .max(passage)
-            .max(if lowest.is_finite() { lowest } else { 0.0 });
+            .max(if lowest.is_finite() { lowest } else { 0.0 })
+            .max(feature_rate(system));
         let travel = patch.clamp(1e-4, 1.0 / 64.0) * system.span / system.speed;
         Self {
             integration,
@@ -330,6 +332,27 @@ impl Plan {
             limit: STEP_LIMIT,
             largest: round_down(STEP_LIMIT / self.coupled_frequency / self.shortest_period),
         }
+    }
+}
+
+/// `2π v/(ℓ_f + L)` of the shortest road feature `ℓ_f` under the envelope
+/// `L` (0 without features): a bump crossed in a few exponential steps is
+/// not resolved, and its run and companion can agree by chance (seen: a
+/// 0.5 m cosine bump under a 0.24 m envelope at 33 m/s, an error of 5e-6
+/// of its scale at an estimate of 1e-6).
+fn feature_rate(system: &MultiAxleSystem) -> f64 {
+    let envelope = system.surface.envelope;
+    let shortest = system
+        .surface
+        .features
+        .iter()
+        .map(|f| f.length + envelope)
+        .filter(|&l| l > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if shortest.is_finite() {
+        2.0 * PI * system.speed / shortest
+    } else {
+        0.0
     }
 }
 
