@@ -256,9 +256,11 @@ fn random_crossings_are_within_their_estimates() {
         };
         let reference = crossing_of(&sets, &REFERENCE)
             .unwrap_or_else(|e| panic!("case {case} {sets:?}: reference: {e}"));
-        let (_, ratio) = compare(&exponential, &reference);
+        let (worst, ratio) = compare(&exponential, &reference);
         if ratio > 1.0 {
-            beyond.push(format!("case {case} {sets:?}: {ratio} of the estimates"));
+            beyond.push(format!(
+                "case {case} {sets:?}: {ratio} of the estimates, {worst:.1e} of its scale"
+            ));
         }
         shares.push(ratio);
     }

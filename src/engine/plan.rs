@@ -53,6 +53,13 @@ const ADAPTIVE_MAX_STEP: f64 = 0.5;
 /// run's: the pairs' errors follow their tolerance, so the companion's is
 /// about a sixteenth of the run's, as RKN4's at half the step.
 pub const COMPANION_TIGHTER: f64 = 16.0;
+/// The finest error the exponential step's estimate claims, on a peak's
+/// scale. A mode the wheels barely load, aliased in the interface at a step
+/// resonant with it (`h p_j ≈ 2πk`, and `π k` for the companion at `h/2`),
+/// leaves an error that neither pass sees: over 300 random crossings
+/// (`tests/exponential.rs`), three runs were off by 3e-6 to 5e-6 of their
+/// peaks' scales where their estimates said 1e-6.
+pub const EXPONENTIAL_RESOLUTION: f64 = 1e-5;
 /// The adaptive pair's sample spacing, in shortest periods.
 const ADAPTIVE_SPACING: f64 = 0.05;
 
@@ -203,6 +210,16 @@ impl Plan {
             .ceil()
             .max(1.0);
         step / count
+    }
+
+    /// The finest error a fixed pass's estimate claims, on each peak's scale
+    /// (0: the estimate's own floor, `estimate::RESOLUTION`). The
+    /// exponential step's is [`EXPONENTIAL_RESOLUTION`].
+    pub fn resolution(&self) -> f64 {
+        match self.integrator {
+            Integrator::Exponential => EXPONENTIAL_RESOLUTION,
+            _ => 0.0,
+        }
     }
 
     /// The step's unit: `T_i` for the exponential step, `T_min` for RKN4.

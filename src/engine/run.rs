@@ -122,7 +122,7 @@ impl Crossing {
         let mut companion = self.pass(self.plan.companion(step), None)?;
         let mut refinements = 0;
         loop {
-            let estimate = Estimate::new(self, &run, &companion, 0.0);
+            let estimate = Estimate::new(self, &run, &companion, self.plan.resolution());
             let holds = estimate.holds(max_error);
             let next = self.plan.cost_of(0.5 * step);
             if holds || given || next.is_err() {
