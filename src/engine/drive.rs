@@ -45,18 +45,27 @@ impl<F: FnMut(&rkn::Step<'_>) -> rkn::Flow> CrossingObserver for F {}
 /// The most contact switches one crossing may take.
 pub const MAX_SWITCHES: usize = 100_000;
 
-/// Integrates `system` from rest (the bridge undeformed, the vehicle in its
-/// static equilibrium on the road under its wheels) with `tableau` and
-/// `control`, calling `observer` after every accepted step, and restarting
-/// at every contact switch it reports.
-pub fn integrate_crossing<const S: usize>(
+/// What integrates one span `[t0, t1]` over which `span` holds, from the
+/// state `(q, v)`, leaving its end state there: `(steps taken, stopped by
+/// the observer)`.
+pub(super) type SpanIntegrator<'s, O> = dyn FnMut(
+        Span<'_>,
+        (f64, f64),
+        (&mut Vec<f64>, &mut Vec<f64>),
+        &mut O,
+    ) -> Result<(usize, bool), RknError>
+    + 's;
+
+/// Drives a crossing from rest (the bridge undeformed, the vehicle in its
+/// static equilibrium on the road under its wheels) span by span with
+/// `integrate_span`, restarting at every contact switch `observer`
+/// reports: one driver for every scheme.
+pub(super) fn drive<O: CrossingObserver>(
     system: &MultiAxleSystem,
-    tableau: &Tableau<S>,
-    control: StepControl,
-    observer: &mut impl CrossingObserver,
+    observer: &mut O,
+    integrate_span: &mut SpanIntegrator<'_, O>,
 ) -> Result<CrossingEnd, RknError> {
     let dimension = rkn::DampedSecondOrderSystem::dimension(system);
-    let mut workspace = Workspace::new(dimension, S);
     let (mut q, mut v) = (vec![0.0; dimension], vec![0.0; dimension]);
     q[system.modes()..].copy_from_slice(&system.initial);
     let (mut accepted, mut switches) = (0, 0);
@@ -65,26 +74,13 @@ pub fn integrate_crossing<const S: usize>(
         loop {
             observer.begins(start);
             let flying = observer.flying();
-            let segment = Segment {
-                system,
-                span: Span {
-                    on: &on,
-                    flying: &flying,
-                    mid: 0.5 * (start + t1),
-                },
+            let span = Span {
+                on: &on,
+                flying: &flying,
+                mid: 0.5 * (start + t1),
             };
-            let outcome = rkn::integrate(
-                &segment,
-                tableau,
-                control,
-                start,
-                t1,
-                &q,
-                &v,
-                &mut workspace,
-                observer,
-            )?;
-            accepted += outcome.stats.accepted;
+            let (steps, stopped) = integrate_span(span, (start, t1), (&mut q, &mut v), observer)?;
+            accepted += steps;
             if let Some(restart) = observer.take_restart() {
                 switches += 1;
                 if switches > MAX_SWITCHES {
@@ -96,13 +92,41 @@ pub fn integrate_crossing<const S: usize>(
                 (q, v, start) = (restart.q, restart.v, restart.t);
                 continue;
             }
-            q.copy_from_slice(workspace.q());
-            v.copy_from_slice(workspace.v());
-            if outcome.stopped_by_observer {
+            if stopped {
                 return Ok(CrossingEnd { q, v, accepted });
             }
             break;
         }
     }
     Ok(CrossingEnd { q, v, accepted })
+}
+
+/// Integrates `system` from rest with `tableau` and `control`, calling
+/// `observer` after every accepted step, and restarting at every contact
+/// switch it reports ([`drive`]).
+pub fn integrate_crossing<const S: usize>(
+    system: &MultiAxleSystem,
+    tableau: &Tableau<S>,
+    control: StepControl,
+    observer: &mut impl CrossingObserver,
+) -> Result<CrossingEnd, RknError> {
+    let dimension = rkn::DampedSecondOrderSystem::dimension(system);
+    let mut workspace = Workspace::new(dimension, S);
+    drive(system, observer, &mut |span, (t0, t1), (q, v), observer| {
+        let segment = Segment { system, span };
+        let outcome = rkn::integrate(
+            &segment,
+            tableau,
+            control,
+            t0,
+            t1,
+            q,
+            v,
+            &mut workspace,
+            observer,
+        )?;
+        q.copy_from_slice(workspace.q());
+        v.copy_from_slice(workspace.v());
+        Ok((outcome.stats.accepted, outcome.stopped_by_observer))
+    })
 }

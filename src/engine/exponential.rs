@@ -27,12 +27,12 @@
 //! quintic Hermite dense output (`rkn::dense`). No step straddles a span of
 //! [`MultiAxleSystem::segments`] or a contact switch.
 
-use super::drive::{CrossingEnd, CrossingObserver, MAX_SWITCHES};
+use super::drive::{CrossingEnd, CrossingObserver, drive};
 use super::interface::Interface;
 use super::system::{MultiAxleSystem, Span};
 use nalgebra::DMatrix;
 use rkn::oscillator::{HermiteStep, Oscillator};
-use rkn::{DampedSecondOrderSystem, Flow, RknError, Step};
+use rkn::{Flow, RknError, Step};
 
 /// The corrections stop once the interface moves less than this share of
 /// the wheels' mean static load.
@@ -485,47 +485,9 @@ pub fn integrate(
             reason: "the exponential step and its sub-step must be positive and finite",
         });
     }
-    let dimension = system.dimension();
-    let (mut q, mut v) = (vec![0.0; dimension], vec![0.0; dimension]);
-    q[system.modes()..].copy_from_slice(&system.initial);
-    let (mut accepted, mut switches) = (0, 0);
-    for (t0, t1, on) in system.segments() {
-        let mut start = t0;
-        loop {
-            observer.begins(start);
-            let flying = observer.flying();
-            let span = Span {
-                on: &on,
-                flying: &flying,
-                mid: 0.5 * (start + t1),
-            };
-            let (steps, stopped) = integrate_span(
-                system,
-                span,
-                (start, t1),
-                (&mut q, &mut v),
-                (step, substep),
-                observer,
-            )?;
-            accepted += steps;
-            if let Some(restart) = observer.take_restart() {
-                switches += 1;
-                if switches > MAX_SWITCHES {
-                    return Err(RknError::TooManyRestarts {
-                        t: restart.t,
-                        restarts: MAX_SWITCHES,
-                    });
-                }
-                (q, v, start) = (restart.q, restart.v, restart.t);
-                continue;
-            }
-            if stopped {
-                return Ok(CrossingEnd { q, v, accepted });
-            }
-            break;
-        }
-    }
-    Ok(CrossingEnd { q, v, accepted })
+    drive(system, observer, &mut |span, interval, state, observer| {
+        integrate_span(system, span, interval, state, (step, substep), observer)
+    })
 }
 
 /// One span `[t0, t1]`: `(steps taken, stopped by the observer)`, the
