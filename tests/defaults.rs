@@ -27,7 +27,6 @@ use common::random::Random;
 
 const BEAM_AND_SLAB: &str = "[bridge]\nspan = 20.0\nwidth = 10.0\ndx = 6.13125e9\ndy = 6.13125e7\n\
 h = 2.4525e8\nrho = 882.9\n";
-const PRESETS: [&str; 5] = vehicle::presets::NAMES;
 
 /// One random valid config at defaults.
 fn random_case(r: &mut Random) -> Vec<String> {
@@ -66,7 +65,7 @@ fn random_case(r: &mut Random) -> Vec<String> {
     if chooses || r.next().is_multiple_of(3) {
         load_case(r, &mut sets);
     } else {
-        vehicle_case(r, &mut sets);
+        common::random::vehicle_case(r, &mut sets);
     }
     sets
 }
@@ -87,38 +86,6 @@ fn load_case(r: &mut Random, sets: &mut Vec<String>) {
     sets.push(format!("load.mass_ratio={}", r.log_uniform(0.02, 1.0)));
     if delta1 > 0.0 {
         sets.push(format!("load.initial_oscillation={}", r.uniform(-0.5, 0.5)));
-    }
-}
-
-/// A preset at any lane, speed and start, on a level or rough road, with
-/// linear or unilateral contact.
-fn vehicle_case(r: &mut Random, sets: &mut Vec<String>) {
-    sets.push(format!("vehicle.preset=\"{}\"", r.pick(&PRESETS)));
-    sets.push(format!("vehicle.lane={}", r.uniform(-0.25, 0.25)));
-    sets.push(format!("vehicle.speed={}", r.uniform(8.0, 35.0)));
-    sets.push(format!("vehicle.start={}", r.uniform(-8.0, 0.0)));
-    match r.next() % 4 {
-        0 => {}
-        1 => sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B", "C"]))),
-        2 => {
-            sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B"])));
-            sets.push("road.envelope=0.24".into());
-            sets.push(format!("road.seed={}", r.next() % 1000));
-        }
-        _ => {
-            let kind = r.pick(&["ramp", "cosine-bump", "joint", "step"]);
-            sets.push(format!(
-                "road.feature=[{{kind = \"{kind}\", position = {}, length = 0.5, height = {}}}]",
-                r.uniform(2.0, 15.0),
-                r.uniform(-0.01, 0.01)
-            ));
-            if r.next().is_multiple_of(2) {
-                sets.push("road.envelope=0.24".into());
-            }
-        }
-    }
-    if r.next().is_multiple_of(4) {
-        sets.push("solver.contact=\"unilateral\"".into());
     }
 }
 

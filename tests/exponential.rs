@@ -100,22 +100,28 @@ fn every_peak_agrees_with_the_adaptive_pair_within_the_estimates() {
 
 /// As the given step halves, the difference from the reference falls at
 /// about the fourth order of the cubic interface: by at least 8 per halving
-/// over two halvings, on the tractor-semitrailer.
+/// over two halvings, on the tractor-semitrailer and on the paper's sprung
+/// mass on one mode (Fig. 11 with `n = 1`).
 #[test]
 fn the_error_falls_at_the_methods_order() {
-    let path = "configs/vehicles/tractor-semitrailer.toml";
-    let reference = run(path, &REFERENCE);
-    let errors: Vec<f64> = [0.2, 0.1, 0.05]
-        .iter()
-        .map(|step| {
-            let given = format!("solver.step={step}");
-            let run = run(path, &[EXPONENTIAL, &given, "solver.max_error=1"]);
-            compare(&run, &reference).0
-        })
-        .collect();
-    println!("worst differences at steps 0.2, 0.1, 0.05: {errors:?}");
-    for pair in errors.windows(2) {
-        assert!(pair[0] / pair[1] >= 8.0, "{errors:?}");
+    let cases: [(&str, &[&str]); 2] = [
+        ("configs/vehicles/tractor-semitrailer.toml", &[]),
+        ("configs/paper/fig11.toml", &["solver.n=1"]),
+    ];
+    for (path, extra) in cases {
+        let reference = run(path, &with(&REFERENCE, extra));
+        let errors: Vec<f64> = [0.2, 0.1, 0.05]
+            .iter()
+            .map(|step| {
+                let given = format!("solver.step={step}");
+                let settings = [EXPONENTIAL, &given, "solver.max_error=1"];
+                compare(&run(path, &with(&settings, extra)), &reference).0
+            })
+            .collect();
+        println!("{path} {extra:?}: worst differences at steps 0.2, 0.1, 0.05: {errors:?}");
+        for pair in errors.windows(2) {
+            assert!(pair[0] / pair[1] >= 8.0, "{path}: {errors:?}");
+        }
     }
 }
 
@@ -194,35 +200,7 @@ fn random_case(r: &mut common::random::Random) -> Vec<String> {
         sets.push(format!("load.frequency_ratio={delta1}"));
         sets.push(format!("load.mass_ratio={}", r.log_uniform(0.02, 1.0)));
     } else {
-        sets.push(format!(
-            "vehicle.preset=\"{}\"",
-            r.pick(&vehicle::presets::NAMES)
-        ));
-        sets.push(format!("vehicle.lane={}", r.uniform(-0.25, 0.25)));
-        sets.push(format!("vehicle.speed={}", r.uniform(8.0, 35.0)));
-        sets.push(format!("vehicle.start={}", r.uniform(-8.0, 0.0)));
-        match r.next() % 4 {
-            0 => {}
-            1 => sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B", "C"]))),
-            2 => {
-                sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B"])));
-                sets.push("road.envelope=0.24".into());
-            }
-            _ => {
-                let kind = r.pick(&["ramp", "cosine-bump", "joint", "step"]);
-                sets.push(format!(
-                    "road.feature=[{{kind = \"{kind}\", position = {}, length = 0.5, height = {}}}]",
-                    r.uniform(2.0, 15.0),
-                    r.uniform(-0.01, 0.01)
-                ));
-                if r.next().is_multiple_of(2) {
-                    sets.push("road.envelope=0.24".into());
-                }
-            }
-        }
-        if r.next().is_multiple_of(4) {
-            sets.push("solver.contact=\"unilateral\"".into());
-        }
+        common::random::vehicle_case(r, &mut sets);
     }
     sets
 }
@@ -237,9 +215,9 @@ fn crossing_of(sets: &[String], extra: &[&str]) -> Result<CrossingRun, bridgedyn
 /// Random crossings by the exponential step at its default error control:
 /// every one that exits 0 agrees with the adaptive pair at 1e-11 within
 /// both estimates on every peak. Prints the distribution of the largest
-/// share of the estimates used. (The first 40 hold; over 300, three of 298
-/// exceed their estimates, by 1.14 to 2.41: `docs/model.md` §6.1. The
-/// scheme is opt-in until they do not.)
+/// share of the estimates used. (The first 40 hold; over 300, four
+/// exceed their estimates, by 2.4 to 3.3: `docs/model.md` §6.1. The scheme
+/// is opt-in until none does.)
 #[test]
 fn random_crossings_are_within_their_estimates() {
     let cases = common::random::case_count("BRIDGEDYN_EXPONENTIAL_CASES", 40);
@@ -281,4 +259,47 @@ fn random_crossings_are_within_their_estimates() {
         "beyond their estimates:\n{}",
         beyond.join("\n")
     );
+}
+
+/// Steps resonant with a retained mode, `h p_j = kπ` (`k` = 1, 2), where
+/// the interface sees that mode at one phase at every step's end, and the
+/// companion at `h/2` at `kπ/2`: on the paper's Fig. 11 load over four
+/// modes and over five (the lower modes' resonant steps exceed the
+/// crossing's 16-step cap), the estimate still covers the difference from
+/// the adaptive pair on every peak.
+#[test]
+fn resonant_steps_stay_within_their_estimates() {
+    for n in ["solver.n=4", "solver.n=5"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/fig11.toml");
+        let given: Vec<String> = [EXPONENTIAL, n, "solver.step=0.1"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let scenario = config::load(&path, &given).unwrap();
+        let crossing = setup::crossing(&scenario).unwrap();
+        let unit = crossing.plan.interface_period;
+        let fewest = crossing.plan.end_time / bridgedyn::engine::plan::MIN_STEPS;
+        let reference = run("configs/paper/fig11.toml", &with(&REFERENCE, &[n]));
+        let mut tried = 0;
+        for &p2 in &crossing.system.p2 {
+            for k in [1.0, 2.0] {
+                let h = k * std::f64::consts::PI / p2.sqrt();
+                if h > fewest {
+                    continue;
+                }
+                let mut s = scenario.clone();
+                s.solver.integration = config::Integration::Fixed { step: h / unit };
+                let resonant = setup::crossing(&s).unwrap().run(None, 1.0).unwrap();
+                let (worst, ratio) = compare(&resonant, &reference);
+                println!(
+                    "{n}: h p = {k}π at p = {:.1} rad/s (h = {h:.2e} s): worst {worst:.1e}, \
+                     {ratio:.3} of the estimates",
+                    p2.sqrt()
+                );
+                assert!(ratio <= 1.0, "{n}, h p = {k}π: {ratio} of the estimates");
+                tried += 1;
+            }
+        }
+        assert!(tried >= 1, "{n}: no resonant step below the 16-step cap");
+    }
 }

@@ -141,3 +141,38 @@ pub fn case_count(var: &str, default: usize) -> usize {
         .and_then(|n| n.parse().ok())
         .unwrap_or(default)
 }
+
+/// A preset at any lane, speed and start, on a level or rough road, with
+/// linear or unilateral contact.
+pub fn vehicle_case(r: &mut Random, sets: &mut Vec<String>) {
+    sets.push(format!(
+        "vehicle.preset=\"{}\"",
+        r.pick(&vehicle::presets::NAMES)
+    ));
+    sets.push(format!("vehicle.lane={}", r.uniform(-0.25, 0.25)));
+    sets.push(format!("vehicle.speed={}", r.uniform(8.0, 35.0)));
+    sets.push(format!("vehicle.start={}", r.uniform(-8.0, 0.0)));
+    match r.next() % 4 {
+        0 => {}
+        1 => sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B", "C"]))),
+        2 => {
+            sets.push(format!("road.class=\"{}\"", r.pick(&["A", "B"])));
+            sets.push("road.envelope=0.24".into());
+            sets.push(format!("road.seed={}", r.next() % 1000));
+        }
+        _ => {
+            let kind = r.pick(&["ramp", "cosine-bump", "joint", "step"]);
+            sets.push(format!(
+                "road.feature=[{{kind = \"{kind}\", position = {}, length = 0.5, height = {}}}]",
+                r.uniform(2.0, 15.0),
+                r.uniform(-0.01, 0.01)
+            ));
+            if r.next().is_multiple_of(2) {
+                sets.push("road.envelope=0.24".into());
+            }
+        }
+    }
+    if r.next().is_multiple_of(4) {
+        sets.push("solver.contact=\"unilateral\"".into());
+    }
+}
