@@ -17,8 +17,9 @@
 //! derivatives and corrected by re-evaluating the interface at the end
 //! state until it moves less than [`CONVERGED`] of the wheels' mean load
 //! (`../shared/INTEGRATOR.md`'s prototype: each correction shrank the
-//! error about 100 times). A step whose corrections do not contract is
-//! split in two.
+//! error about 100 times). Where they do not contract the end interface
+//! is solved for by Newton's method on the step's affine map, and a step
+//! that still fails is split in two.
 //!
 //! The step is set by what the interface must resolve, not by the highest
 //! mode. Its observers see it as sub-steps of at most the RKN4 step's
@@ -37,7 +38,8 @@ use rkn::{Flow, RknError, Step};
 /// The corrections stop once the interface moves less than this share of
 /// the wheels' mean static load.
 pub const CONVERGED: f64 = 1e-12;
-/// The most corrections one step takes before it is split.
+/// The most corrections one step takes before its end interface is solved
+/// for directly.
 pub const MAX_CORRECTIONS: usize = 12;
 /// A correction that shrinks the change less than this factor does not
 /// contract: the interface is solved for directly.
@@ -46,8 +48,9 @@ const CONTRACTION: f64 = 0.5;
 /// share of the load scale (the differences' rounding allows less than
 /// [`CONVERGED`]).
 const SOLVED: f64 = 1e-10;
-/// Newton steps on one Jacobian: its differences' rounding leaves each
-/// about `10⁻⁶` of the last one's residual.
+/// Newton steps on one Jacobian: its differences' rounding can leave the
+/// first a little above [`SOLVED`] (seen: 8.7e-9 on Fig. 11 with one mode at
+/// `T_i/10`), which the next removes.
 const NEWTON_ITERATIONS: usize = 4;
 
 /// The exact propagators over one sub-step length.
@@ -84,46 +87,26 @@ impl Propagator {
     }
 }
 
-/// `e^{As}` and `G_j` of the vehicle, `A = [0, I; −M⁻¹K, −M⁻¹C]`, from
-/// `exp(Z s)` with `Z = [A, B, 0, 0, 0; 0, 0, I, 0, 0; …; 0, 0, 0, 0, 0]`,
-/// `B = [0; M⁻¹]` ([`vehicle::exact`] does the same per wheel).
+/// `e^{As}` and `G_j` of the vehicle, row-major, for `x' = A x + B u`
+/// with `A = [0, I; −M⁻¹K, −M⁻¹C]` and the generalised force `u` through
+/// `B = [0; M⁻¹]` ([`vehicle::ExactStep::new`]).
 fn vehicle_propagator(system: &MultiAxleSystem, s: f64) -> (Vec<f64>, [Vec<f64>; 4]) {
     let n = system.vehicle_dofs;
     if n == 0 {
         return (Vec::new(), std::array::from_fn(|_| Vec::new()));
     }
-    let states = 2 * n;
-    let size = states + 4 * n;
-    let mut z = DMatrix::<f64>::zeros(size, size);
-    for i in 0..n {
-        z[(i, n + i)] = s;
-        for c in 0..n {
-            let m_inv_k: f64 = (0..n)
-                .map(|l| system.mass_inverse[i * n + l] * system.stiffness[l * n + c])
-                .sum();
-            let m_inv_c: f64 = (0..n)
-                .map(|l| system.mass_inverse[i * n + l] * system.damping[l * n + c])
-                .sum();
-            z[(n + i, c)] = -m_inv_k * s;
-            z[(n + i, n + c)] = -m_inv_c * s;
-            z[(n + i, states + c)] = system.mass_inverse[i * n + c] * s;
-        }
-    }
-    for j in 0..3 {
-        for i in 0..n {
-            z[(states + j * n + i, states + (j + 1) * n + i)] = s;
-        }
-    }
-    let e = z.exp();
-    let rows = |col: usize, width: usize| -> Vec<f64> {
-        (0..states)
-            .flat_map(|r| (0..width).map(move |c| (r, col + c)))
-            .map(|(r, c)| e[(r, c)])
-            .collect()
-    };
-    let transition = rows(0, states);
-    let inputs = std::array::from_fn(|j| rows(states + j * n, n));
-    (transition, inputs)
+    let (m_inv, k) = system.vehicle_matrices();
+    let c = system.vehicle_damping();
+    let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    a.view_mut((0, n), (n, n)).fill_with_identity();
+    a.view_mut((n, 0), (n, n)).copy_from(&(-&m_inv * k));
+    a.view_mut((n, n), (n, n)).copy_from(&(-&m_inv * c));
+    let mut b = DMatrix::<f64>::zeros(2 * n, n);
+    b.view_mut((n, 0), (n, n)).copy_from(&m_inv);
+    let exact = vehicle::ExactStep::new(&a, &b, s);
+    let row_major = |m: &DMatrix<f64>| -> Vec<f64> { m.transpose().as_slice().to_vec() };
+    let inputs = std::array::from_fn(|j| row_major(exact.input(j)));
+    (row_major(exact.transition()), inputs)
 }
 
 /// A cubic `Σ c_k s^k` from its ends' values and slopes over `H`.

@@ -27,6 +27,8 @@ pub struct Interface {
     pub modal: Vec<[f64; 2]>,
     /// `g_w''` per wheel.
     curvature: Vec<f64>,
+    /// `Φ_j''` per mode (scratch).
+    modal_acceleration: Vec<f64>,
     /// Each wheel's `(sin, cos)` of each harmonic.
     trig: Vec<Trig>,
 }
@@ -40,6 +42,7 @@ impl Interface {
             force: vec![[0.0; 2]; wheels],
             modal: vec![[0.0; 2]; system.modes()],
             curvature: vec![0.0; wheels],
+            modal_acceleration: vec![0.0; system.modes()],
             trig: (0..wheels).map(|_| Trig::empty()).collect(),
         }
     }
@@ -109,22 +112,17 @@ impl MultiAxleSystem {
     ) {
         let n = self.modes();
         self.ground_and_forces(span, t, (q, v), out);
-        let mut modal_acceleration = [0.0; 64];
-        let mut large = Vec::new();
-        let phi2: &mut [f64] = if n <= modal_acceleration.len() {
-            &mut modal_acceleration[..n]
-        } else {
-            large.resize(n, 0.0);
-            &mut large
-        };
+        let mut phi2 = std::mem::take(&mut out.modal_acceleration);
+        phi2.resize(n, 0.0);
         for (j, a) in phi2.iter_mut().enumerate() {
             *a = out.modal[j][0] - self.p2[j] * q[j] - self.two_zeta_p[j] * v[j];
         }
         let mut vehicle_acceleration = [0.0; super::MAX_VEHICLE_DOFS];
         let qv2 = &mut vehicle_acceleration[..self.vehicle_dofs];
         self.vehicle_acceleration(&q[n..], &v[n..], &out.ground, qv2);
-        self.ground_curvatures(span, t, (q, v, phi2), qv2, out);
+        self.ground_curvatures(span, t, (q, v, &phi2), qv2, out);
         self.force_rates(span, &v[n..], qv2, out);
+        out.modal_acceleration = phi2;
     }
 
     /// `(g, g')` and `F` of every wheel, its harmonics' `(sin, cos)`, and

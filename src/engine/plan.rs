@@ -125,7 +125,8 @@ pub struct Plan {
     /// period the exponential step's interface must resolve (the vehicle's
     /// own, the passage over the highest harmonic, the lowest bridge mode,
     /// and the passage over the shortest road feature as the tyre's
-    /// envelope `L` sees it), the unit of its `solver.step`.
+    /// envelope `L` sees it), never shorter than `T_min`: the unit of its
+    /// `solver.step`.
     pub interface_period: f64,
     /// `ω̂`.
     pub coupled_frequency: f64,

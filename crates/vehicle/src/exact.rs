@@ -71,12 +71,23 @@ impl Vehicle {
     /// The exact propagator over steps of length `h > 0`.
     pub fn exact_step(&self, h: f64) -> ExactStep {
         let (a, b) = self.state_space();
+        ExactStep::new(&a, &b, h)
+    }
+}
+
+impl ExactStep {
+    /// The exact step of length `h > 0` of any `x' = A x + B u` whose input
+    /// is a cubic over the step: the first block row of `e^{Zh}` ([module
+    /// docs](self)). [`Vehicle::exact_step`] takes every wheel's `(r, r')`
+    /// as `u`; the crossing's exponential step takes the generalised force
+    /// `B = [0; M⁻¹]`.
+    pub fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Self {
         let (states, inputs) = (a.nrows(), b.ncols());
         let size = states + INPUT_ORDER * inputs;
         let mut z = DMatrix::zeros(size, size);
-        z.view_mut((0, 0), (states, states)).copy_from(&(&a * h));
+        z.view_mut((0, 0), (states, states)).copy_from(&(a * h));
         z.view_mut((0, states), (states, inputs))
-            .copy_from(&(&b * h));
+            .copy_from(&(b * h));
         for j in 0..INPUT_ORDER - 1 {
             let (row, column) = (states + j * inputs, states + (j + 1) * inputs);
             for i in 0..inputs {
@@ -94,9 +105,18 @@ impl Vehicle {
             inputs: [block(0), block(1), block(2), block(3)],
         }
     }
-}
 
-impl ExactStep {
+    /// `e^{Ah}`.
+    pub fn transition(&self) -> &DMatrix<f64> {
+        &self.transition
+    }
+
+    /// `G_j`, the weight of the input's `j`-th derivative at the step's
+    /// start.
+    pub fn input(&self, j: usize) -> &DMatrix<f64> {
+        &self.inputs[j]
+    }
+
     /// The step's length.
     pub fn length(&self) -> f64 {
         self.h
