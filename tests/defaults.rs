@@ -63,30 +63,11 @@ fn random_case(r: &mut Random) -> Vec<String> {
         r.uniform(-0.45, 0.45)
     ));
     if chooses || r.next().is_multiple_of(3) {
-        load_case(r, &mut sets);
+        common::random::load_case(r, &mut sets);
     } else {
         common::random::vehicle_case(r, &mut sets);
     }
     sets
-}
-
-/// The paper's load: any lane, patch, α and δs.
-fn load_case(r: &mut Random, sets: &mut Vec<String>) {
-    let patch = *r.pick(&[0.01, 0.025, 0.05]);
-    sets.push(format!("load.patch={patch}"));
-    let reach = 0.5 - 2.0 * patch;
-    sets.push(format!("load.lane={}", r.uniform(-reach, reach)));
-    sets.push(format!("load.speed_parameter={}", r.log_uniform(0.02, 2.0)));
-    let delta1 = if r.next().is_multiple_of(5) {
-        0.0
-    } else {
-        r.uniform(0.1, 2.0)
-    };
-    sets.push(format!("load.frequency_ratio={delta1}"));
-    sets.push(format!("load.mass_ratio={}", r.log_uniform(0.02, 1.0)));
-    if delta1 > 0.0 {
-        sets.push(format!("load.initial_oscillation={}", r.uniform(-0.5, 0.5)));
-    }
 }
 
 fn scenario(sets: &[String]) -> Scenario {

@@ -185,20 +185,7 @@ fn random_case(r: &mut common::random::Random) -> Vec<String> {
         r.uniform(-0.45, 0.45)
     ));
     if r.next().is_multiple_of(3) {
-        let patch = *r.pick(&[0.01, 0.025, 0.05]);
-        sets.push(format!("load.patch={patch}"));
-        sets.push(format!(
-            "load.lane={}",
-            r.uniform(-0.5 + 2.0 * patch, 0.5 - 2.0 * patch)
-        ));
-        sets.push(format!("load.speed_parameter={}", r.log_uniform(0.02, 2.0)));
-        let delta1 = if r.next().is_multiple_of(5) {
-            0.0
-        } else {
-            r.uniform(0.1, 2.0)
-        };
-        sets.push(format!("load.frequency_ratio={delta1}"));
-        sets.push(format!("load.mass_ratio={}", r.log_uniform(0.02, 1.0)));
+        common::random::load_case(r, &mut sets);
     } else {
         common::random::vehicle_case(r, &mut sets);
     }
@@ -215,9 +202,9 @@ fn crossing_of(sets: &[String], extra: &[&str]) -> Result<CrossingRun, bridgedyn
 /// Random crossings by the exponential step at its default error control:
 /// every one that exits 0 agrees with the adaptive pair at 1e-11 within
 /// both estimates on every peak. Prints the distribution of the largest
-/// share of the estimates used. (The first 40 hold; over 300, four
-/// exceed their estimates, by 2.4 to 3.3: `docs/model.md` §6.1. The scheme
-/// is opt-in until none does.)
+/// share of the estimates used. (The first 40 hold; over 300, two exceed
+/// their estimates, by 2.41 and 3.27: `docs/model.md` §6.1. The scheme is
+/// opt-in until none does.)
 #[test]
 fn random_crossings_are_within_their_estimates() {
     let cases = common::random::case_count("BRIDGEDYN_EXPONENTIAL_CASES", 40);

@@ -4,7 +4,7 @@
 
 use road::envelope::gain;
 use road::random::SplitMix64;
-use road::{Class, Feature, FeatureKind, Psd, SampledTrack, fft};
+use road::{Class, Feature, FeatureKind, Psd, SampledTrack, Side, Surface, Track, fft};
 use std::f64::consts::PI;
 
 /// Rosetta Code's "Pseudo-random numbers/Splitmix64" and Vigna's
@@ -184,4 +184,52 @@ fn the_spline_of_a_sampled_sine_is_the_sine() {
             "n {n}: slope {worst_slope}"
         );
     }
+}
+
+/// The curvature the tyre sees, `Surface::curvature_within`, against the
+/// closed forms of a cosine bump `z = h/2 (1 − cos k(x − p))`: bare,
+/// `z'' = h k²/2 · cos k(x − p)`; under an envelope `L`, the moving
+/// average's `z'' = (z'(x + L/2) − z'(x − L/2)) / L`; and at the bump's
+/// start, each side's limit (`h k²/2` inside, 0 before it).
+#[test]
+fn the_curvature_is_the_bumps_second_derivative() {
+    let (p, l, h) = (3.0, 0.5, 0.01);
+    let k = 2.0 * PI / l;
+    let bump = Feature::new(FeatureKind::CosineBump, p, l, h).unwrap();
+    let slope = |x: f64| {
+        if x > p && x < p + l {
+            0.5 * h * k * (k * (x - p)).sin()
+        } else {
+            0.0
+        }
+    };
+    let bare = Surface::new(Track::Flat, Track::Flat, vec![bump.clone()], 0.0);
+    let envelope = 0.24;
+    let enveloped = Surface::new(Track::Flat, Track::Flat, vec![bump], envelope);
+    let scale = 0.5 * h * k * k;
+    for x in [3.05, 3.13, 3.25, 3.31, 3.44] {
+        let exact = 0.5 * h * k * k * (k * (x - p)).cos();
+        for x_mid in [x + 0.01, x - 0.01] {
+            let got = bare.curvature_within(Side::Left, x, x_mid);
+            assert!(
+                (got - exact).abs() < 1e-6 * scale,
+                "bare at {x}: {got} against {exact}"
+            );
+        }
+    }
+    for x in [2.95, 3.1, 3.2, 3.3, 3.45, 3.55] {
+        let exact = (slope(x + 0.5 * envelope) - slope(x - 0.5 * envelope)) / envelope;
+        let got = enveloped.curvature_within(Side::Left, x, x + 0.001);
+        assert!(
+            (got - exact).abs() < 1e-6 * scale,
+            "enveloped at {x}: {got} against {exact}"
+        );
+    }
+    let inside = bare.curvature_within(Side::Left, p, p + 0.1);
+    let before = bare.curvature_within(Side::Left, p, p - 0.1);
+    assert!(
+        (inside - scale).abs() < 1e-6 * scale,
+        "{inside} against {scale}"
+    );
+    assert!(before.abs() < 1e-9 * scale, "{before}");
 }
