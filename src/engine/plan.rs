@@ -170,11 +170,7 @@ impl Plan {
             integration,
             integrator,
             shortest_period: 2.0 * PI / fastest,
-            interface_period: 2.0 * PI
-                / interface
-                    .max(f64::MIN_POSITIVE)
-                    .min(fastest)
-                    .max(fastest * 1e-6),
+            interface_period: 2.0 * PI / interface.min(fastest).max(fastest * 1e-6),
             coupled_frequency: coupled_frequency(system).max(fastest),
             end_time: system.end_time(),
             coordinates: rkn::DampedSecondOrderSystem::dimension(system),
@@ -324,7 +320,13 @@ impl Plan {
     /// Whether a fixed pass at `step` s and its companion at half of it fit
     /// the cost limits; if not, which limit they break.
     pub fn cost_of(&self, step: f64) -> Result<(), CostLimit> {
-        let steps = 3.0 * self.end_time / step;
+        // The exponential step's observers see its sub-steps, each with an
+        // evaluation of the accelerations: they are its cost.
+        let observed = match self.integrator {
+            Integrator::Exponential => self.substep(step),
+            _ => step,
+        };
+        let steps = 3.0 * self.end_time / observed;
         if steps > MAX_STEPS as f64 {
             return Err(CostLimit::Steps(steps));
         }
