@@ -1,8 +1,8 @@
 //! The exponential-Hermite step (`solver.integrator = "exponential"`)
 //! against a second method: the adaptive pair at a tolerance of 1e-11 on
 //! the same crossing. Every peak must agree within the sum of both runs'
-//! estimates, and the estimate must fall at the method's order as the
-//! step halves.
+//! estimates, at resonant steps too, and the difference must fall at the
+//! method's order as the step halves.
 
 mod common;
 
