@@ -13,8 +13,8 @@
 //!   of one exponential (Van Loan, *IEEE Trans. Autom. Control* 23 (1978)
 //!   395), `x(s) = e^{As} x(0) + Σ_{j≤3} G_j u⁽ʲ⁾(0)`.
 //!
-//! The end values are implicit: they are predicted from the start's
-//! derivatives and corrected by re-evaluating the interface at the end
+//! The end values are implicit: they are predicted on the cubic through
+//! the step before (or from the start's slopes) and corrected by re-evaluating the interface at the end
 //! state until it moves less than [`CONVERGED`] of the wheels' mean load
 //! (`../shared/INTEGRATOR.md`'s prototype: each correction shrank the
 //! error about 100 times). Where they do not contract the end interface
@@ -37,7 +37,7 @@ use rkn::{Flow, RknError, Step};
 
 /// The corrections stop once the interface moves less than this share of
 /// the wheels' mean static load.
-pub const CONVERGED: f64 = 1e-12;
+pub const CONVERGED: f64 = 1e-10;
 /// The most corrections one step takes before its end interface is solved
 /// for directly.
 pub const MAX_CORRECTIONS: usize = 12;
@@ -153,6 +153,10 @@ struct Stepper<'a> {
     nodes: Vec<f64>,
     end: Interface,
     trial: Interface,
+    /// The interface one accepted step back in this span, and that step's
+    /// length: the predictor's second point.
+    prior: Interface,
+    prior_step: Option<f64>,
     /// Scratch for an end state `[q, v]`.
     state: Vec<f64>,
     load_scale: f64,
@@ -250,7 +254,8 @@ impl<'a> Stepper<'a> {
     /// direct solve converge.
     fn step(&mut self, t: f64, (q, v): (&[f64], &[f64]), start: &Interface, count: usize) -> bool {
         let h = count as f64 * self.sub;
-        predict(start, h, &mut self.end);
+        let prior = self.prior_step.map(|back| (&self.prior, back));
+        predict(prior, start, h, &mut self.end);
         let mut last_change = f64::INFINITY;
         let mut converged = false;
         for _ in 0..MAX_CORRECTIONS {
@@ -439,19 +444,31 @@ fn advance_vehicle(
     }
 }
 
-/// The end interface predicted from the start's: forces and grounds by
-/// their Taylor expansion to the start's known slopes.
-fn predict(start: &Interface, h: f64, out: &mut Interface) {
+/// The end interface predicted from the start's: forces, grounds and modal
+/// loads extrapolated on the cubic Hermite through the step before and
+/// this one's start, or, at a span's first step, by their Taylor
+/// expansion to the start's slopes.
+fn predict(prior: Option<(&Interface, f64)>, start: &Interface, h: f64, out: &mut Interface) {
     out.clone_from(start);
-    for g in &mut out.ground {
-        g[0] += h * g[1];
-    }
-    for f in &mut out.force {
-        f[0] += h * f[1];
-    }
-    for m in &mut out.modal {
-        m[0] += h * m[1];
-    }
+    let extrapolate = |ends: &mut [[f64; 2]], before: Option<(&[[f64; 2]], f64)>| match before {
+        Some((before, back)) => {
+            for (end, a) in ends.iter_mut().zip(before) {
+                let [value, slope, ..] = Cubic::hermite(*a, *end, back).at(back + h);
+                *end = [value, slope];
+            }
+        }
+        None => {
+            for end in ends {
+                end[0] += h * end[1];
+            }
+        }
+    };
+    extrapolate(
+        &mut out.ground,
+        prior.map(|(p, back)| (&p.ground[..], back)),
+    );
+    extrapolate(&mut out.force, prior.map(|(p, back)| (&p.force[..], back)));
+    extrapolate(&mut out.modal, prior.map(|(p, back)| (&p.modal[..], back)));
 }
 
 /// Integrates `system` from rest as [`super::integrate_crossing`] does, by
@@ -502,6 +519,8 @@ fn integrate_span(
         nodes: Vec::new(),
         end: Interface::new(system),
         trial: Interface::new(system),
+        prior: Interface::new(system),
+        prior_step: None,
         state: Vec::new(),
         load_scale: weight / system.wheels.len().max(1) as f64,
     };
@@ -561,6 +580,8 @@ fn integrate_span(
         q.copy_from_slice(&last[..dim]);
         v.copy_from_slice(&last[dim..]);
         std::mem::swap(&mut here, &mut stepper.end);
+        std::mem::swap(&mut stepper.prior, &mut stepper.end);
+        stepper.prior_step = Some(count as f64 * sub);
         done += count;
     }
     Ok((steps, false))

@@ -19,16 +19,35 @@
 //! ```
 //!
 //! the first block row of `e^{Zh}` is `[e^{Ah}, G_0, G_1, G_2, G_3]` (the
-//! augmented state `(x, u, u', u'', u''')` obeys `w' = Z w`). The exponential
-//! is nalgebra's scaling and squaring with Padé approximants (Al-Mohy &
-//! Higham, *SIAM J. Matrix Anal. Appl.* 31 (2009) 970–989), made once per
-//! step length and reused for every step of that length.
+//! augmented state `(x, u, u', u'', u''')` obeys `w' = Z w`).
+//!
+//! That row is `G_j = h^{j+1} φ_{j+1}(Ah) B` with `φ_k(X) = Σ_m X^m/(m+k)!`
+//! (Hochbruck & Ostermann, *Acta Numerica* 19 (2010) 209, §2.1), so it is
+//! made without the `(2n + 4W)`-square exponential: by scaling and squaring
+//! on the φ-functions (Higham, *Functions of Matrices*, SIAM 2008, §10.3),
+//! `φ_4` summed by Horner's rule at `τ = h/2^s` with `‖Aτ‖₁ ≤ 1/2`, the
+//! lower ones by `φ_k(X) = I/k! + X φ_{k+1}(X)`, then `s` doublings of the
+//! step by the flow's composition ([`ExactStep::then`]). Made once per step
+//! length and reused for every step of that length.
 
 use crate::Vehicle;
 use nalgebra::{DMatrix, DVector};
 
 /// The input's derivatives the step takes: value, slope, and two more.
 pub const INPUT_ORDER: usize = 4;
+
+/// The scaled step's `‖Aτ‖₁` at most.
+const SCALED_NORM: f64 = 0.5;
+
+/// The series of `φ_4` stops once the first term left out,
+/// `‖X‖^{m+1}/(m+5)!`, is below this (`φ_4 ≥ 1/4!`: under 1e-17 of it);
+/// at `‖X‖₁ = 1/2` that is after 12 terms.
+const SERIES_TAIL: f64 = 4e-19;
+
+/// `k!` as a float.
+fn factorial(k: usize) -> f64 {
+    (1..=k).map(|i| i as f64).product()
+}
 
 /// One step length's exact propagator of a vehicle's linear dynamics.
 #[derive(Debug, Clone)]
@@ -82,27 +101,73 @@ impl ExactStep {
     /// as `u`; the crossing's exponential step takes the generalised force
     /// `B = [0; M⁻¹]`.
     pub fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Self {
-        let (states, inputs) = (a.nrows(), b.ncols());
-        let size = states + INPUT_ORDER * inputs;
-        let mut z = DMatrix::zeros(size, size);
-        z.view_mut((0, 0), (states, states)).copy_from(&(a * h));
-        z.view_mut((0, states), (states, inputs))
-            .copy_from(&(b * h));
-        for j in 0..INPUT_ORDER - 1 {
-            let (row, column) = (states + j * inputs, states + (j + 1) * inputs);
-            for i in 0..inputs {
-                z[(row + i, column + i)] = h;
-            }
-        }
-        let e = z.exp();
-        let block = |j: usize| {
-            e.view((0, states + j * inputs), (states, inputs))
-                .into_owned()
+        let norm = (a * h)
+            .column_iter()
+            .map(|c| c.lp_norm(1))
+            .fold(0.0, f64::max);
+        let doublings = if norm > SCALED_NORM {
+            (norm / SCALED_NORM).log2().ceil() as i32
+        } else {
+            0
         };
+        let mut step = Self::by_series(a, b, h / 2f64.powi(doublings));
+        for _ in 0..doublings {
+            step = step.then(&step);
+        }
+        step.h = h;
+        step
+    }
+
+    /// The step of a length `τ` short enough that `‖Aτ‖₁ ≤` [`SCALED_NORM`]:
+    /// `φ_1 … φ_4` by their series, summed until the rest is below
+    /// [`SERIES_TAIL`].
+    fn by_series(a: &DMatrix<f64>, b: &DMatrix<f64>, tau: f64) -> Self {
+        let states = a.nrows();
+        let x = a * tau;
+        let norm = x.column_iter().map(|c| c.lp_norm(1)).fold(0.0, f64::max);
+        let terms = (1..64)
+            .find(|&m| norm.powi(m as i32 + 1) / factorial(m + 5) <= SERIES_TAIL)
+            .unwrap_or(64);
+        let identity = DMatrix::<f64>::identity(states, states);
+        // φ_4(X) = Σ_{m≤terms} X^m/(m+4)!, by Horner's rule from the last.
+        let mut phi = &identity / factorial(terms + 4);
+        for m in (0..terms).rev() {
+            phi = &x * phi + &identity / factorial(m + 4);
+        }
+        let mut phis = vec![phi];
+        for k in (0..INPUT_ORDER).rev() {
+            let lower = &x * phis.last().expect("φ_4 is first") + &identity / factorial(k);
+            phis.push(lower);
+        }
+        // phis = [φ_4, φ_3, φ_2, φ_1, φ_0 = e^X].
+        let transition = phis.pop().expect("e^X is last");
+        let inputs =
+            std::array::from_fn(|j| &phis[INPUT_ORDER - 1 - j] * b * tau.powi(j as i32 + 1));
         ExactStep {
-            h,
-            transition: e.view((0, 0), (states, states)).into_owned(),
-            inputs: [block(0), block(1), block(2), block(3)],
+            h: tau,
+            transition,
+            inputs,
+        }
+    }
+
+    /// This step followed by `next`: `e^{A(h₁+h₂)} = e^{Ah₂} e^{Ah₁}` and,
+    /// since the input's derivatives at the join are
+    /// `u⁽ʲ⁾(h₁) = Σ_{i≥j} u⁽ⁱ⁾(0) h₁^{i−j}/(i−j)!`,
+    /// `G_i = e^{Ah₂} G_i(h₁) + Σ_{j≤i} G_j(h₂) h₁^{i−j}/(i−j)!`.
+    fn then(&self, next: &Self) -> Self {
+        let transition = &next.transition * &self.transition;
+        let inputs = std::array::from_fn(|i| {
+            let mut g = &next.transition * &self.inputs[i];
+            for j in 0..=i {
+                let weight = self.h.powi((i - j) as i32) / factorial(i - j);
+                g += &next.inputs[j] * weight;
+            }
+            g
+        });
+        ExactStep {
+            h: self.h + next.h,
+            transition,
+            inputs,
         }
     }
 
@@ -251,6 +316,65 @@ mod tests {
             x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
         }
         assert!((&whole - &x).amax() <= 1e-9 * scale, "{whole} against {x}");
+    }
+
+    /// The first block row of the augmented `e^{Zh}` ([module docs](self)),
+    /// by nalgebra's Padé scaling and squaring (Al-Mohy & Higham, *SIAM J.
+    /// Matrix Anal. Appl.* 31 (2009) 970): a second method for the
+    /// φ-functions.
+    fn by_augmented_exponential(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> ExactStep {
+        let (states, inputs) = (a.nrows(), b.ncols());
+        let size = states + INPUT_ORDER * inputs;
+        let mut z = DMatrix::zeros(size, size);
+        z.view_mut((0, 0), (states, states)).copy_from(&(a * h));
+        z.view_mut((0, states), (states, inputs))
+            .copy_from(&(b * h));
+        for j in 0..INPUT_ORDER - 1 {
+            let (row, column) = (states + j * inputs, states + (j + 1) * inputs);
+            for i in 0..inputs {
+                z[(row + i, column + i)] = h;
+            }
+        }
+        let e = z.exp();
+        let block = |j: usize| {
+            e.view((0, states + j * inputs), (states, inputs))
+                .into_owned()
+        };
+        ExactStep {
+            h,
+            transition: e.view((0, 0), (states, states)).into_owned(),
+            inputs: [block(0), block(1), block(2), block(3)],
+        }
+    }
+
+    /// On every preset, from a step that needs no doubling to one that
+    /// needs a dozen: the series-and-doubling step equals the augmented
+    /// exponential within 1e-10 of each block's largest entry (seen: at
+    /// most 3e-11, on `G_3` of the sprung mass at 0.77 ms, a block 1e-14
+    /// of the transition's size: the Padé's rounding is relative to the
+    /// whole augmented matrix).
+    #[test]
+    fn the_phi_functions_equal_the_augmented_exponential() {
+        for name in presets::NAMES {
+            let vehicle = Vehicle::new(&presets::by_name(name).unwrap(), 9.81).unwrap();
+            let (a, b) = vehicle.state_space();
+            for h in [1e-5, 7.7e-4, 4.1e-3, 0.05, 0.3] {
+                let (ours, theirs) = (
+                    ExactStep::new(&a, &b, h),
+                    by_augmented_exponential(&a, &b, h),
+                );
+                let pairs = std::iter::once((ours.transition(), theirs.transition()))
+                    .chain((0..INPUT_ORDER).map(|j| (ours.input(j), theirs.input(j))));
+                for (block, (x, y)) in pairs.enumerate() {
+                    let gap = (x - y).amax();
+                    assert!(
+                        gap <= 1e-10 * y.amax(),
+                        "{name}, h {h}, block {block}: {gap:e} of {:e}",
+                        y.amax()
+                    );
+                }
+            }
+        }
     }
 
     /// `(A, B)` restate the equations of motion: for any state and input,
