@@ -283,8 +283,11 @@ impl Crossing {
         let mut sampler = Sampler::new(self, pass.spacing);
         sampler.follow_peaks = refine;
         sampler.recorder = record.map(|cap| VehicleRecorder::new(self.system.end_time(), cap));
-        sampler.history =
-            (!self.deck.probe.is_empty() && self.probe.is_none()).then(ForceHistory::default);
+        // The truncation probe drives its modes by a run's history; the
+        // exponential step's estimate compares run and companion over it.
+        let windowed = self.plan.integrator == crate::config::Integrator::Exponential;
+        sampler.history = ((!self.deck.probe.is_empty() || windowed) && self.probe.is_none())
+            .then(ForceHistory::default);
         let mut boundaries: Vec<f64> = self.system.segments().iter().map(|s| s.0).collect();
         boundaries.push(self.system.end_time());
         let marks = Marks {

@@ -14,6 +14,16 @@
 //! estimate is never below [`RESOLUTION`] of its scale, nor below an
 //! adaptive pair's tolerance of it.
 //!
+//! **Over a window, for the exponential step.** Its steps are long beside
+//! a random road's content, whose interpolation error adds up over the
+//! crossing like a random walk: the run's error `e(t)` near a peak
+//! oscillates with the bridge, and one instant of it can be small by
+//! chance while the run and companion differ little there (over 300
+//! random crossings, two peaks were off by 2.4 and 3.3 times their
+//! estimates). So the difference is also taken as the largest
+//! `|run(t) − companion(t)|` within half the lowest mode's period
+//! ([`window`]) of the peak: the amplitude of `e`, not one phase of it.
+//!
 //! **The scale.** A force (the total over the weight, an axle's over its
 //! static load) is judged against `max(|value|, 1)`: the static load. A
 //! point's deflection or moment, and the amplification factor made from it,
@@ -38,6 +48,58 @@ pub const RESOLUTION: f64 = 1e-6;
 /// of it; 3 leaves room for the companion's sampling and rival peaks (1000
 /// random crossings at 2 fell short of the run's own error by up to 1.49).
 pub const SAFETY: f64 = 3.0;
+
+/// Half the lowest retained mode's period, s: the window of the
+/// exponential step's difference ([module docs](self)).
+pub fn window(crossing: &Crossing) -> f64 {
+    let lowest = crossing
+        .system
+        .p2
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if lowest.is_finite() && lowest > 0.0 {
+        std::f64::consts::PI / lowest.sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// The largest `|run − companion|` of quantity `k` at the run's samples in
+/// `[t0, t1]`, the companion's history linear between its own samples
+/// (which hold the run's: its sub-steps halve them), after a jump where a
+/// time is sampled twice; 0 without histories.
+fn largest_difference(
+    run: &PassPeaks,
+    companion: &PassPeaks,
+    k: usize,
+    (t0, t1): (f64, f64),
+) -> f64 {
+    let (ours, theirs) = (&run.history, &companion.history);
+    if ours.t.is_empty() || theirs.t.is_empty() {
+        return 0.0;
+    }
+    let count = ours.values.len() / ours.t.len();
+    let first = ours.t.partition_point(|&t| t < t0);
+    let mut largest = 0.0_f64;
+    for (s, &t) in ours.t.iter().enumerate().skip(first) {
+        if t > t1 {
+            break;
+        }
+        if ours.t.get(s + 1) == Some(&t) {
+            // Before a jump: the companion's history reads the later of
+            // its two samples there, so only the later one is compared.
+            continue;
+        }
+        let value = ours.values[s * count + k];
+        let other = theirs.value_at(k, count, t);
+        let difference = (value - other).abs();
+        if difference.is_finite() {
+            largest = largest.max(difference);
+        }
+    }
+    largest
+}
 
 /// The run's errors, judged.
 #[derive(Debug, Clone)]
@@ -70,10 +132,16 @@ impl Estimate {
         let floor = floor.max(RESOLUTION);
         let scales = scales(crossing, &run.maxima);
         let statics = statics_errors(crossing, &run.maxima);
+        let windowed = crossing.plan.integrator == crate::config::Integrator::Exponential;
+        let half_width = window(crossing);
         let errors: Vec<f64> = (0..scales.len())
             .map(|k| {
                 let (c, f) = (&run.maxima[k], &companion.maxima[k]);
-                let difference = (c.value - f.value).abs();
+                let mut difference = (c.value - f.value).abs();
+                if windowed && difference.is_finite() {
+                    let around = (c.t - half_width, c.t + half_width);
+                    difference = difference.max(largest_difference(run, companion, k, around));
+                }
                 if !difference.is_finite() && c.value == f.value {
                     // Never sampled in either (an axle that never reaches the deck).
                     return 0.0;
