@@ -57,10 +57,9 @@ const NEWTON_ITERATIONS: usize = 4;
 struct Propagator {
     /// Each mode's φ-function step.
     modes: Vec<HermiteStep>,
-    /// `e^{As}`, `2n × 2n`, row-major.
-    transition: Vec<f64>,
-    /// `G_0 … G_3`, each `2n × n`, row-major.
-    inputs: [Vec<f64>; 4],
+    /// The vehicle's `[e^{As} | G_0 | G_1 | G_2 | G_3]`, `2n × 6n`,
+    /// row-major: each row one dot product with `[x; u; u'; u''; u''']`.
+    vehicle: Vec<f64>,
 }
 
 impl Propagator {
@@ -78,22 +77,20 @@ impl Propagator {
                 .hermite_step(s)
             })
             .collect();
-        let (transition, inputs) = vehicle_propagator(system, s);
         Self {
             modes,
-            transition,
-            inputs,
+            vehicle: vehicle_propagator(system, s),
         }
     }
 }
 
-/// `e^{As}` and `G_j` of the vehicle, row-major, for `x' = A x + B u`
+/// `[e^{As} | G_0 … G_3]` of the vehicle, row-major, for `x' = A x + B u`
 /// with `A = [0, I; −M⁻¹K, −M⁻¹C]` and the generalised force `u` through
 /// `B = [0; M⁻¹]` ([`vehicle::ExactStep::new`]).
-fn vehicle_propagator(system: &MultiAxleSystem, s: f64) -> (Vec<f64>, [Vec<f64>; 4]) {
+fn vehicle_propagator(system: &MultiAxleSystem, s: f64) -> Vec<f64> {
     let n = system.vehicle_dofs;
     if n == 0 {
-        return (Vec::new(), std::array::from_fn(|_| Vec::new()));
+        return Vec::new();
     }
     let (m_inv, k) = system.vehicle_matrices();
     let c = system.vehicle_damping();
@@ -104,9 +101,14 @@ fn vehicle_propagator(system: &MultiAxleSystem, s: f64) -> (Vec<f64>, [Vec<f64>;
     let mut b = DMatrix::<f64>::zeros(2 * n, n);
     b.view_mut((n, 0), (n, n)).copy_from(&m_inv);
     let exact = vehicle::ExactStep::new(&a, &b, s);
-    let row_major = |m: &DMatrix<f64>| -> Vec<f64> { m.transpose().as_slice().to_vec() };
-    let inputs = std::array::from_fn(|j| row_major(exact.input(j)));
-    (row_major(exact.transition()), inputs)
+    let mut rows = Vec::with_capacity(2 * n * 6 * n);
+    for r in 0..2 * n {
+        rows.extend(exact.transition().row(r).iter());
+        for j in 0..vehicle::exact::INPUT_ORDER {
+            rows.extend(exact.input(j).row(r).iter());
+        }
+    }
+    rows
 }
 
 /// A cubic `Σ c_k s^k` from its ends' values and slopes over `H`.
@@ -419,29 +421,49 @@ fn advance_vehicle(
         return;
     }
     let dim = n + nv;
-    let mut state = [0.0; 2 * super::MAX_VEHICLE_DOFS];
-    let state = &mut state[..2 * nv];
-    state[..nv].copy_from_slice(&from[n..dim]);
-    state[nv..].copy_from_slice(&from[dim + n..2 * dim]);
-    let mut input = [[0.0; super::MAX_VEHICLE_DOFS]; 4];
+    // `[x; u; u'; u''; u''']`, `u = Σ_w e_w (k_w g_w + c_w g_w')`.
+    let mut stacked = [0.0; 6 * super::MAX_VEHICLE_DOFS];
+    let stacked = &mut stacked[..6 * nv];
+    stacked[..nv].copy_from_slice(&from[n..dim]);
+    stacked[nv..2 * nv].copy_from_slice(&from[dim + n..2 * dim]);
     for (wheel, cubic) in system.wheels.iter().zip(ground) {
         let g = cubic.at(s0);
-        for (j, u) in input.iter_mut().enumerate() {
+        let pull: [f64; 4] = std::array::from_fn(|j| {
             let next = if j < 3 { g[j + 1] } else { 0.0 };
-            let pull = wheel.stiffness * g[j] + wheel.damping * next;
-            for (u, e) in u.iter_mut().zip(&wheel.contact) {
-                *u += e * pull;
+            wheel.stiffness * g[j] + wheel.damping * next
+        });
+        // A wheel's contact vector touches one or a few coordinates.
+        let touched = wheel.contact.iter().enumerate().filter(|(_, e)| **e != 0.0);
+        for (i, &e) in touched {
+            for (j, pull) in pull.iter().enumerate() {
+                stacked[(2 + j) * nv + i] += e * pull;
             }
         }
     }
     for r in 0..2 * nv {
-        let mut x = super::system::dot(&p.transition[r * 2 * nv..(r + 1) * 2 * nv], state);
-        for (g, u) in p.inputs.iter().zip(&input) {
-            x += super::system::dot(&g[r * nv..(r + 1) * nv], &u[..nv]);
-        }
+        let x = dot4(&p.vehicle[r * 6 * nv..(r + 1) * 6 * nv], stacked);
         let (part, index) = if r < nv { (0, r) } else { (dim, r - nv) };
         to[part + n + index] = x;
     }
+}
+
+/// `Σ a_i b_i` in four interleaved sums, which the compiler keeps in
+/// vector registers.
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let (chunks_a, chunks_b) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = chunks_a
+        .remainder()
+        .iter()
+        .zip(chunks_b.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in chunks_a.zip(chunks_b) {
+        for k in 0..4 {
+            sums[k] += x[k] * y[k];
+        }
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 
 /// The end interface predicted from the start's: forces, grounds and modal

@@ -184,8 +184,9 @@ impl Probe {
         for (w, (d, d_rate)) in self.shift.iter_mut().enumerate() {
             let (stiffness, damping, per_load, shape) = added.wheels[w];
             let (mut shift, mut shift_rate) = (0.0, 0.0);
+            trig.wheel_at(w, s, &mut added.trig_now);
             for (j, share) in added.share.iter_mut().enumerate() {
-                let (sin, cos) = trig.at(w, added.harmonics[j], s);
+                let (sin, cos) = added.trig_now[added.harmonics[j]];
                 let one = shape[j] * sin * x[j];
                 let one_rate = shape[j] * (sin * rate[j] + added.speed_k[j] * cos * x[j]);
                 shift += one;
@@ -318,6 +319,8 @@ struct AddedModes<'a> {
     /// The time reached, and each mode's largest share of a scale.
     at: Option<f64>,
     share: Vec<f64>,
+    /// One wheel's `(sin, cos)` of each harmonic at the current sample.
+    trig_now: Vec<(f64, f64)>,
 }
 
 impl<'a> AddedModes<'a> {
@@ -384,6 +387,7 @@ impl<'a> AddedModes<'a> {
             next: (vec![0.0; count], vec![0.0; count]),
             at: None,
             share: vec![0.0; count],
+            trig_now: vec![(0.0, 0.0); trig.harmonics.len()],
         }
     }
 
@@ -396,8 +400,9 @@ impl<'a> AddedModes<'a> {
         let wheels = self.wheels.len();
         for (w, load) in self.loads.iter().enumerate() {
             let force = history.forces[s * wheels + w];
+            trig.wheel_at(w, s, &mut self.trig_now);
             for (j, g) in self.g1.iter_mut().enumerate() {
-                *g += load[j] * trig.at(w, self.harmonics[j], s).0 * force;
+                *g += load[j] * self.trig_now[self.harmonics[j]].0 * force;
             }
         }
         let t = history.t[s];
@@ -544,9 +549,11 @@ impl WheelTrig {
             .expect("every probed wavenumber is listed")
     }
 
-    /// Wheel `w`'s `(sin, cos)` of harmonic `h` at sample `s`.
-    fn at(&self, w: usize, h: usize, s: usize) -> (f64, f64) {
-        let (sines, cosines) = &self.columns[h][w];
-        (sines[s], cosines[s])
+    /// Wheel `w`'s `(sin, cos)` of every harmonic at sample `s`, into `out`.
+    fn wheel_at(&self, w: usize, s: usize, out: &mut [(f64, f64)]) {
+        for (value, column) in out.iter_mut().zip(&self.columns) {
+            let (sines, cosines) = &column[w];
+            *value = (sines[s], cosines[s]);
+        }
     }
 }

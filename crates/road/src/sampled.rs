@@ -95,6 +95,16 @@ impl SampledTrack {
         &self.x
     }
 
+    /// Sample `k`'s position: on an even grid computed as [`Self::evenly`]
+    /// stored it (the same bits), so that a lookup reads only the
+    /// elevations and curvatures.
+    fn node(&self, k: usize) -> f64 {
+        match self.uniform {
+            Some((x0, dx)) => x0 + k as f64 * dx,
+            None => self.x[k],
+        }
+    }
+
     /// The segment holding `x` (clamped to the first and last).
     fn segment(&self, x: f64) -> usize {
         let last = self.x.len() - 2;
@@ -116,12 +126,12 @@ impl SampledTrack {
         }
         let k = self.segment(x);
         let chord = self.slope_of(k);
-        let linear = self.z[k] + (x - self.x[k]) * chord;
+        let linear = self.z[k] + (x - self.node(k)) * chord;
         match &self.curvature {
             None => (linear, chord),
             Some(m) => {
-                let h = self.x[k + 1] - self.x[k];
-                let t = (x - self.x[k]) / h;
+                let h = self.node(k + 1) - self.node(k);
+                let t = (x - self.node(k)) / h;
                 let u = 1.0 - t;
                 (
                     linear + h * h / 6.0 * ((u * u * u - u) * m[k] + (t * t * t - t) * m[k + 1]),
@@ -153,12 +163,12 @@ impl SampledTrack {
         let (lo, hi) = self.range();
         let x = x.clamp(lo, hi);
         let k = self.segment(x);
-        let linear = self.z[k] + (x - self.x[k]) * self.slope_of(k);
+        let linear = self.z[k] + (x - self.node(k)) * self.slope_of(k);
         match &self.curvature {
             None => linear,
             Some(m) => {
-                let h = self.x[k + 1] - self.x[k];
-                let t = (x - self.x[k]) / h;
+                let h = self.node(k + 1) - self.node(k);
+                let t = (x - self.node(k)) / h;
                 let u = 1.0 - t;
                 linear + h * h / 6.0 * ((u * u * u - u) * m[k] + (t * t * t - t) * m[k + 1])
             }
@@ -175,8 +185,8 @@ impl SampledTrack {
         match &self.curvature {
             None => self.slope_of(k),
             Some(m) => {
-                let h = self.x[k + 1] - self.x[k];
-                let t = (x - self.x[k]) / h;
+                let h = self.node(k + 1) - self.node(k);
+                let t = (x - self.node(k)) / h;
                 let u = 1.0 - t;
                 self.slope_of(k)
                     + h / 6.0 * (-(3.0 * u * u - 1.0) * m[k] + (3.0 * t * t - 1.0) * m[k + 1])
@@ -185,7 +195,7 @@ impl SampledTrack {
     }
 
     fn slope_of(&self, k: usize) -> f64 {
-        (self.z[k + 1] - self.z[k]) / (self.x[k + 1] - self.x[k])
+        (self.z[k + 1] - self.z[k]) / (self.node(k + 1) - self.node(k))
     }
 
     /// `∫_{x_0}^{x} z`, the track held at its end values beyond the samples.
@@ -198,7 +208,7 @@ impl SampledTrack {
             return self.prefix[self.x.len() - 1] + (x - hi) * self.z[self.z.len() - 1];
         }
         let k = self.segment(x);
-        let d = x - self.x[k];
+        let d = x - self.node(k);
         self.prefix[k] + d * (self.z[k] + 0.5 * d * self.slope_of(k))
     }
 
