@@ -333,8 +333,9 @@ solver.integrator = \"exponential\" advances every mode and the vehicle
 exactly for a cubic-Hermite interface instead, with steps set by the vehicle
 and the road, not the highest mode (its solver.step is a fraction of
 2 pi / max(vehicle's highest frequency, load passage, lowest bridge mode,
-passage over the shortest road feature)). It is opt-in: on a few random
-crossings its estimate still misses (docs/model.md 6.1).
+passage over the shortest road feature); its first step at defaults is a
+tenth of that, a twentieth on a generated or measured profile). It is
+opt-in while it is not yet faster than the default (docs/model.md 6.1).
 
 It prints the peaks: R/(Mg) and, per output point, AFD and AFM (eqs. 18-19:
 responses over the signed static extremes under Mg) with the load positions

@@ -60,6 +60,17 @@ pub const COMPANION_TIGHTER: f64 = 16.0;
 /// (`tests/exponential.rs`), three runs were off by 3e-6 to 5e-6 of their
 /// peaks' scales where their estimates said 1e-6.
 pub const EXPONENTIAL_RESOLUTION: f64 = 1e-5;
+/// The exponential step's first step at defaults on a profiled road, in
+/// `T_i`: there a first pass at [`DEFAULT_STEP`] mostly failed and was
+/// refined, and since the sub-steps are set by `T_min` a pass at half the
+/// step costs little more. Over the 300 random crossings of
+/// `tests/exponential.rs` the exponential runs took 12.7 s against 15.1 s
+/// at [`DEFAULT_STEP`] on every road, 93 of them refined against 127, and
+/// all within their estimates. A level or featured road keeps
+/// [`DEFAULT_STEP`]: there half of it cost more (the shipped tractor on a
+/// level deck: 0.05 s of CPU against 0.04 s), and over all 300 roads it
+/// gave 13.1 s.
+pub const PROFILED_FIRST_STEP: f64 = 0.05;
 /// The adaptive pair's sample spacing, in shortest periods.
 const ADAPTIVE_SPACING: f64 = 0.05;
 
@@ -140,6 +151,9 @@ pub struct Plan {
     /// patch takes to travel its own half-side (at least `10⁻⁴ a`, at most
     /// `a/64`), so that the moment under it is followed.
     pub sample_limit: f64,
+    /// Whether a track has a profile (generated or measured), not only
+    /// features.
+    pub profiled: bool,
 }
 
 impl Plan {
@@ -176,6 +190,9 @@ impl Plan {
             coordinates: rkn::DampedSecondOrderSystem::dimension(system),
             damped: system.is_damped(),
             sample_limit: travel,
+            profiled: [&system.surface.left, &system.surface.right]
+                .iter()
+                .any(|track| !matches!(track, road::Track::Flat)),
         }
     }
 
@@ -267,6 +284,7 @@ impl Plan {
         if self.integrator == Integrator::Exponential {
             let fraction = match self.integration {
                 Integration::Fixed { step } => step,
+                _ if self.profiled => PROFILED_FIRST_STEP,
                 _ => DEFAULT_STEP,
             };
             return Ok((fraction * self.interface_period).min(fewest));
