@@ -287,3 +287,66 @@ fn statics_errors(crossing: &Crossing, maxima: &[super::peaks::Maximum]) -> Vec<
     }
     errors
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::truncation::ForceHistory;
+
+    /// A pass whose one quantity has `values` at `t` (a time listed twice
+    /// is a jump: before, then after).
+    fn pass(t: &[f64], values: &[f64]) -> PassPeaks {
+        let mut history = ForceHistory::default();
+        for (&t, &v) in t.iter().zip(values) {
+            history.push(t, &[], &[], &[v]);
+        }
+        PassPeaks {
+            maxima: Vec::new(),
+            steps: t.len(),
+            contact_lost: None,
+            flights: Vec::new(),
+            samples: Vec::new(),
+            history,
+        }
+    }
+
+    /// The companion (twice as many samples) differs from the run by
+    /// `0.1 sin`, and both jump by 5 at `t = 1`: the window's largest
+    /// difference is the sine's amplitude within it, with the run's
+    /// pre-jump sample compared with nothing after the jump; outside the
+    /// window nothing counts.
+    #[test]
+    fn the_window_takes_the_largest_difference_and_skips_a_jump() {
+        let step = |t: f64| if t < 1.0 { 0.0 } else { 5.0 };
+        let gap = |t: f64| 0.1 * (std::f64::consts::PI * t).sin();
+        let mut run_t: Vec<f64> = (0..=8).map(|i| i as f64 * 0.25).collect();
+        run_t.insert(4, 1.0);
+        let run_v: Vec<f64> = run_t
+            .iter()
+            .enumerate()
+            .map(|(s, &t)| {
+                let before = run_t.get(s + 1) == Some(&t);
+                (if before { 0.0 } else { step(t) }) + gap(t)
+            })
+            .collect();
+        let mut companion_t: Vec<f64> = (0..=16).map(|i| i as f64 * 0.125).collect();
+        companion_t.insert(8, 1.0);
+        let companion_v: Vec<f64> = companion_t
+            .iter()
+            .enumerate()
+            .map(|(s, &t)| {
+                if companion_t.get(s + 1) == Some(&t) {
+                    0.0
+                } else {
+                    step(t)
+                }
+            })
+            .collect();
+        let (run, companion) = (pass(&run_t, &run_v), pass(&companion_t, &companion_v));
+        let around = largest_difference(&run, &companion, 0, (0.0, 2.0));
+        assert!((around - 0.1).abs() < 1e-12, "{around}");
+        let late = largest_difference(&run, &companion, 0, (1.6, 1.9));
+        assert!((late - gap(1.75).abs()).abs() < 1e-12, "{late}");
+        assert_eq!(largest_difference(&run, &companion, 0, (3.0, 4.0)), 0.0);
+    }
+}
