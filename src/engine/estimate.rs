@@ -317,31 +317,24 @@ mod tests {
     /// window nothing counts.
     #[test]
     fn the_window_takes_the_largest_difference_and_skips_a_jump() {
-        let step = |t: f64| if t < 1.0 { 0.0 } else { 5.0 };
         let gap = |t: f64| 0.1 * (std::f64::consts::PI * t).sin();
-        let mut run_t: Vec<f64> = (0..=8).map(|i| i as f64 * 0.25).collect();
-        run_t.insert(4, 1.0);
-        let run_v: Vec<f64> = run_t
-            .iter()
-            .enumerate()
-            .map(|(s, &t)| {
-                let before = run_t.get(s + 1) == Some(&t);
-                (if before { 0.0 } else { step(t) }) + gap(t)
-            })
-            .collect();
-        let mut companion_t: Vec<f64> = (0..=16).map(|i| i as f64 * 0.125).collect();
-        companion_t.insert(8, 1.0);
-        let companion_v: Vec<f64> = companion_t
-            .iter()
-            .enumerate()
-            .map(|(s, &t)| {
-                if companion_t.get(s + 1) == Some(&t) {
-                    0.0
-                } else {
-                    step(t)
-                }
-            })
-            .collect();
+        // Samples `Δ` apart with `t = 1` listed twice, and the jump by 5
+        // there: 0 before it, 5 after, plus `offset`.
+        let sampled = |delta: f64, offset: &dyn Fn(f64) -> f64| {
+            let mut times: Vec<f64> = (0..=(2.0 / delta) as usize)
+                .map(|i| i as f64 * delta)
+                .collect();
+            times.insert((1.0 / delta) as usize, 1.0);
+            let values: Vec<f64> = (0..times.len())
+                .map(|s| {
+                    let (t, before) = (times[s], times.get(s + 1) == Some(&times[s]));
+                    (if before || t < 1.0 { 0.0 } else { 5.0 }) + offset(t)
+                })
+                .collect();
+            (times, values)
+        };
+        let (run_t, run_v) = sampled(0.25, &gap);
+        let (companion_t, companion_v) = sampled(0.125, &|_| 0.0);
         let (run, companion) = (pass(&run_t, &run_v), pass(&companion_t, &companion_v));
         let around = largest_difference(&run, &companion, 0, (0.0, 2.0));
         assert!((around - 0.1).abs() < 1e-12, "{around}");

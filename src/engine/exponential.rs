@@ -14,8 +14,9 @@
 //!   395), `x(s) = e^{As} x(0) + Σ_{j≤3} G_j u⁽ʲ⁾(0)`.
 //!
 //! The end values are implicit: they are predicted on the cubic through
-//! the step before (or from the start's slopes) and corrected by re-evaluating the interface at the end
-//! state until it moves less than [`CONVERGED`] of the wheels' mean load
+//! the step before (or from the start's slopes) and corrected by
+//! re-evaluating the interface at the end state until it moves less than
+//! [`CONVERGED`] of the wheels' mean load
 //! (`../shared/INTEGRATOR.md`'s prototype: each correction shrank the
 //! error about 100 times). Where they do not contract the end interface
 //! is solved for by Newton's method on the step's affine map, and a step
