@@ -35,6 +35,7 @@ use super::system::{MultiAxleSystem, Span};
 use nalgebra::DMatrix;
 use rkn::oscillator::{HermiteStep, Oscillator};
 use rkn::{Flow, RknError, Step};
+use std::rc::Rc;
 
 /// The corrections stop once the interface moves less than this share of
 /// the wheels' mean static load.
@@ -139,15 +140,34 @@ impl Cubic {
     }
 }
 
+/// The propagators one pass has made, by their length: spans of equal
+/// length (the axles entering and leaving at the same spacing) and whole
+/// steps of one sub-step share them. Each is a pure function of its length,
+/// so a shared one is the one that would have been made.
+#[derive(Default)]
+struct Propagators(Vec<(u64, Rc<Propagator>)>);
+
+impl Propagators {
+    fn over(&mut self, system: &MultiAxleSystem, length: f64) -> Rc<Propagator> {
+        let key = length.to_bits();
+        if let Some((_, made)) = self.0.iter().find(|(k, _)| *k == key) {
+            return made.clone();
+        }
+        let made = Rc::new(Propagator::new(system, length));
+        self.0.push((key, made.clone()));
+        made
+    }
+}
+
 /// Scratch for one span's steps.
 struct Stepper<'a> {
     system: &'a MultiAxleSystem,
     span: Span<'a>,
     /// Over one sub-step.
-    propagator: Propagator,
-    /// Over whole steps, by their count of sub-steps: the corrections need
-    /// only the end.
-    whole: Vec<(usize, Propagator)>,
+    propagator: Rc<Propagator>,
+    /// Every length this pass has needed; the corrections need only a
+    /// whole step's end.
+    made: &'a mut Propagators,
     /// The sub-step, s.
     sub: f64,
     ground: Vec<Cubic>,
@@ -201,28 +221,24 @@ impl<'a> Stepper<'a> {
     /// The state after the whole step of `count` sub-steps from `(q, v)` on
     /// the fitted cubics, into `end`.
     fn whole_step(&mut self, (q, v): (&[f64], &[f64]), count: usize, end: &mut [f64]) {
-        if !self.whole.iter().any(|(c, _)| *c == count) {
-            let h = count as f64 * self.sub;
-            self.whole.push((count, Propagator::new(self.system, h)));
-        }
+        let h = count as f64 * self.sub;
+        let propagator = if count == 1 {
+            self.propagator.clone()
+        } else {
+            self.made.over(self.system, h)
+        };
         let dim = q.len();
         let mut start = std::mem::take(&mut self.nodes);
         start.clear();
         start.extend_from_slice(q);
         start.extend_from_slice(v);
-        let (_, propagator) = self
-            .whole
-            .iter()
-            .find(|(c, _)| *c == count)
-            .expect("made above");
-        let h = count as f64 * self.sub;
         for (j, (step, cubic)) in propagator.modes.iter().zip(&self.modal).enumerate() {
             let (a, b) = (cubic.at(0.0), cubic.at(h));
             let (x, dx) = step.advance((q[j], v[j]), (a[0], a[1]), (b[0], b[1]));
             end[j] = x;
             end[dim + j] = dx;
         }
-        advance_vehicle(self.system, propagator, &self.ground, &start, end, 0.0);
+        advance_vehicle(self.system, &propagator, &self.ground, &start, end, 0.0);
         self.nodes = start;
     }
 
@@ -508,8 +524,10 @@ pub fn integrate(
             reason: "the exponential step and its sub-step must be positive and finite",
         });
     }
+    let mut made = Propagators::default();
     drive(system, observer, &mut |span, interval, state, observer| {
-        integrate_span(system, span, interval, state, (step, substep), observer)
+        let lengths = (step, substep);
+        integrate_span(system, (span, &mut made), interval, state, lengths, observer)
     })
 }
 
@@ -517,7 +535,7 @@ pub fn integrate(
 /// state left in `(q, v)`.
 fn integrate_span(
     system: &MultiAxleSystem,
-    span: Span<'_>,
+    (span, made): (Span<'_>, &mut Propagators),
     (t0, t1): (f64, f64),
     (q, v): (&mut Vec<f64>, &mut Vec<f64>),
     (step, substep): (f64, f64),
@@ -534,8 +552,8 @@ fn integrate_span(
     let mut stepper = Stepper {
         system,
         span,
-        propagator: Propagator::new(system, sub),
-        whole: Vec::new(),
+        propagator: made.over(system, sub),
+        made,
         sub,
         ground: vec![Cubic::default(); system.wheels.len()],
         modal: vec![Cubic::default(); system.modes()],
