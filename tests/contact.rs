@@ -351,7 +351,9 @@ fn a_grazing_wheel_neither_chatters_nor_stalls() {
     let hop: f64 = 0.02;
     // A hop of `hop` s after a fall of h − δ = g (hop/2)²/2.
     let drop = delta + G * (0.5 * hop).powi(2) / 2.0;
-    let (smooth, smooth_steps) = run_flights(&on_the_approach(0.0, &[]));
+    // A drop far too small to lift the wheel, so that the approach is
+    // integrated as the hops' is (a level one is not integrated at all).
+    let (smooth, smooth_steps) = run_flights(&on_the_approach(1e-9, &[]));
     assert!(smooth.is_empty());
     let (hops, steps) = run_flights(&on_the_approach(drop, &[]));
     let contact_period = 2.0 * PI / (STIFFNESS / MASS).sqrt();

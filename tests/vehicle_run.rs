@@ -227,6 +227,45 @@ fn an_early_start_on_a_flat_approach_gives_the_papers_crossing() {
     assert!((px - cx).abs() < 1e-4, "{px} against {cx}");
 }
 
+/// A level approach on which the vehicle rests in equilibrium is not
+/// integrated, under every integrator: starting 20 m early takes exactly
+/// the steps of a start at the deck, and every peak is the same up to
+/// rounding (the physics is invariant under the time shift). On a rough
+/// approach the vehicle moves, so there the early start costs steps.
+#[test]
+fn a_level_approach_is_not_integrated() {
+    let run = |extra: &[&str]| {
+        let mut sets: Vec<String> = vec!["solver.m=[1]".into()];
+        sets.extend(extra.iter().map(|s| s.to_string()));
+        let scenario = load("tractor-semitrailer", &sets);
+        let crossing = setup::crossing(&scenario).unwrap();
+        crossing.run(None, scenario.solver.max_error).unwrap()
+    };
+    let schemes = [
+        ["solver.integrator=\"rkn4\"", "solver.max_error=1e-3"],
+        ["solver.integrator=\"exponential\"", "solver.max_error=1e-3"],
+        ["solver.integrator=\"adaptive\"", "solver.tolerance=1e-8"],
+    ];
+    for integrator in schemes {
+        let at_deck = run(&integrator);
+        let early = run(&[&integrator[..], &["vehicle.start=-20"]].concat());
+        assert_eq!(early.steps, at_deck.steps, "{integrator:?}");
+        let peaks = early.maxima.iter().zip(&at_deck.maxima);
+        for (k, (e, d)) in peaks.enumerate() {
+            if e.value.is_nan() && d.value.is_nan() {
+                continue;
+            }
+            let scale = early.estimate.scales[k];
+            let gap = (e.value - d.value).abs() / scale;
+            assert!(gap <= 1e-9, "{integrator:?}: peak {k} moved by {gap:e}");
+        }
+    }
+    let rough = ["road.class=\"B\"", "road.envelope=0.24"];
+    let at_deck = run(&rough);
+    let early = run(&[&rough[..], &["vehicle.start=-20"]].concat());
+    assert!(early.steps.0 > at_deck.steps.0, "{:?} {:?}", early.steps, at_deck.steps);
+}
+
 /// A planar vehicle on the centre lane of the symmetric plate loads both
 /// edge points alike.
 #[test]

@@ -2,7 +2,10 @@
 //! wheels entering and leaving the deck: each span starts afresh from the
 //! state the last one reached, so that no step straddles a switch and the
 //! acceleration at a boundary is that of the span it starts. A contact
-//! switch ([`super::contact`]) starts a span too.
+//! switch ([`super::contact`]) starts a span too. A level approach on
+//! which the vehicle rests in its static equilibrium
+//! ([`MultiAxleSystem::rests_until`]) is not integrated: the first span
+//! integrated starts from the state at rest.
 
 use super::contact::Restart;
 use super::{MultiAxleSystem, Segment, Span};
@@ -35,6 +38,9 @@ pub trait CrossingObserver: Observer {
     fn take_restart(&mut self) -> Option<Restart> {
         None
     }
+    /// The vehicle rests in `state` over `interval`, which is not
+    /// integrated.
+    fn rests(&mut self, _interval: (f64, f64), _state: (&[f64], &[f64])) {}
 }
 
 impl CrossingObserver for rkn::Ignore {}
@@ -69,7 +75,14 @@ pub(super) fn drive<O: CrossingObserver>(
     let (mut q, mut v) = (vec![0.0; dimension], vec![0.0; dimension]);
     q[system.modes()..].copy_from_slice(&system.initial);
     let (mut accepted, mut switches) = (0, 0);
+    let mut resting = true;
     for (t0, t1, on) in system.segments() {
+        // A level approach: the state at its end is the start's.
+        resting = resting && system.rests_until(t1, &on);
+        if resting {
+            observer.rests((t0, t1), (&q, &v));
+            continue;
+        }
         let mut start = t0;
         loop {
             observer.begins(start);

@@ -412,6 +412,48 @@ impl Sampler {
         recorder.add_peak(crossing, &now);
     }
 
+    /// Offers the recorder, if any, the instants at the pass's spacing over
+    /// `(t0, t1]` (from `t0` on at the start) of a span the vehicle rests
+    /// over in `state`, which is not integrated (a level approach, where
+    /// nothing is followed).
+    fn record_rest(&mut self, crossing: &Crossing, (t0, t1): (f64, f64), state: (&[f64], &[f64])) {
+        if self.recorder.is_none() {
+            return;
+        }
+        let count = ((t1 - t0) / self.spacing).ceil().max(1.0) as usize;
+        let on = vec![false; crossing.system.wheels.len()];
+        let at_rest = vec![0.0; state.0.len()];
+        let first = usize::from(t0 > 0.0);
+        for k in first..=count {
+            let t = if k == count {
+                t1
+            } else {
+                t0 + (t1 - t0) * k as f64 / count as f64
+            };
+            let instant = Step {
+                t0: t,
+                t1: t,
+                q0: state.0,
+                v0: state.1,
+                a0: &at_rest,
+                q1: state.0,
+                v1: state.1,
+                a1: &at_rest,
+            };
+            self.state_at(crossing, &instant, &on, t);
+            crossing.quantities(
+                &on,
+                t,
+                &self.v,
+                &self.acc,
+                &self.forces,
+                &mut self.positions,
+                &mut self.values,
+            );
+            self.record(crossing, &instant, t);
+        }
+    }
+
     /// Offers the instant `t` just computed to the recorder, if any: the
     /// step's end, its start if nothing is recorded yet, or a switch.
     fn record(&mut self, crossing: &Crossing, step: &Step<'_>, t: f64) {
@@ -461,5 +503,9 @@ impl CrossingObserver for StepSampler<'_> {
 
     fn take_restart(&mut self) -> Option<Restart> {
         self.sampler.restart.take()
+    }
+
+    fn rests(&mut self, interval: (f64, f64), state: (&[f64], &[f64])) {
+        self.sampler.record_rest(self.crossing, interval, state);
     }
 }

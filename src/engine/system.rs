@@ -448,6 +448,23 @@ impl MultiAxleSystem {
             .collect()
     }
 
+    /// Whether the vehicle rests in its static equilibrium from the start
+    /// until `t1`, so that integrating it there changes nothing: no wheel
+    /// on the deck over the span ending at `t1` (`on`), the road level at
+    /// zero behind the front wheel's position at `t1`, and no initial
+    /// offset. It then holds from `t = 0`, as the wheels only move forward.
+    pub fn rests_until(&self, t1: f64, on: &[bool]) -> bool {
+        let front = self
+            .wheels
+            .iter()
+            .map(|w| self.wheel_position(w, t1))
+            .fold(f64::NEG_INFINITY, f64::max);
+        !on.iter().any(|&o| o)
+            && front <= 0.0
+            && self.initial_offset.iter().all(|&x| x == 0.0)
+            && self.surface.level_before(front)
+    }
+
     /// The accelerations over `span`: its wheels on the deck, and those off
     /// the ground.
     pub fn accel_with(&self, span: &Span<'_>, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {

@@ -84,6 +84,19 @@ impl Surface {
         self.left == Track::Flat && self.right == Track::Flat && self.features.is_empty()
     }
 
+    /// Whether the road as the tyre sees it is level at zero everywhere
+    /// before `x`: both tracks level, and every feature starting at or
+    /// after `x` once widened by the envelope (whose average of a feature
+    /// is zero until its window reaches it).
+    pub fn level_before(&self, x: f64) -> bool {
+        self.left == Track::Flat
+            && self.right == Track::Flat
+            && self
+                .features
+                .iter()
+                .all(|f| f.kinks(self.envelope).iter().all(|&k| k >= x))
+    }
+
     /// `(elevation, slope)` of `side` at `x`, as the tyre sees them.
     pub fn at(&self, side: Side, x: f64) -> (f64, f64) {
         let base = self.base(side, x);
@@ -224,5 +237,24 @@ fn nudged(x: f64, x_mid: f64) -> f64 {
         x - shift
     } else {
         x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::feature::FeatureKind;
+
+    /// The road is level before a feature's enveloped start, and the
+    /// enveloped bump is indeed zero there and not just after it.
+    #[test]
+    fn level_before_ends_where_the_envelope_first_reaches_a_feature() {
+        let bump = Feature::new(FeatureKind::Ramp, 5.0, 1.0, 0.02).unwrap();
+        let road = Surface::new(Track::Flat, Track::Flat, vec![bump], 0.24);
+        assert!(road.level_before(4.88));
+        assert!(!road.level_before(4.89));
+        assert_eq!(road.at(Side::Left, 4.88), (0.0, 0.0));
+        assert!(road.at(Side::Left, 4.89).0 > 0.0);
+        assert!(Surface::flat().level_before(1e9));
     }
 }
