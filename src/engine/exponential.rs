@@ -545,6 +545,12 @@ fn integrate_span(
     if length <= 0.0 {
         return Ok((0, false));
     }
+    // Off the deck nothing the observer follows needs sub-steps.
+    let substep = if observer.reads_within(span.on) {
+        substep
+    } else {
+        step
+    };
     let subs = (length / substep).ceil().max(1.0) as usize;
     let sub = length / subs as f64;
     let mut per_step = ((step / sub).round() as usize).clamp(1, subs);

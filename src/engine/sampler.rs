@@ -105,12 +105,16 @@ impl Sampler {
         maxima: &mut Maxima,
     ) -> Flow {
         let h = step.t1 - step.t0;
-        let samples = (h / self.spacing).ceil().max(1.0) as usize;
         maxima.next_step();
         let mut on = std::mem::take(&mut self.on);
         crossing
             .system
             .on_deck_into(0.5 * (step.t0 + step.t1), &mut on);
+        let samples = if self.reads_within(&on) {
+            (h / self.spacing).ceil().max(1.0) as usize
+        } else {
+            1
+        };
         // An integration's first step is sampled from its start; later
         // steps from their first interior point (the last step sampled the
         // rest).
@@ -412,6 +416,15 @@ impl Sampler {
         recorder.add_peak(crossing, &now);
     }
 
+    /// Whether the samples between a step's ends matter with the wheels
+    /// `on` the deck. Off it every followed quantity is 0 or undefined, so
+    /// only a recorder or a unilateral wheel's switch needs them; a linear
+    /// wheel's loss of contact is then looked for at the steps' ends, which
+    /// resolve the interface by construction.
+    fn reads_within(&self, on: &[bool]) -> bool {
+        on.iter().any(|&o| o) || self.recorder.is_some() || self.contacts.unilateral()
+    }
+
     /// Offers the recorder, if any, the instants at the pass's spacing over
     /// `(t0, t1]` (from `t0` on at the start) of a span the vehicle rests
     /// over in `state`, which is not integrated (a level approach, where
@@ -507,5 +520,9 @@ impl CrossingObserver for StepSampler<'_> {
 
     fn rests(&mut self, interval: (f64, f64), state: (&[f64], &[f64])) {
         self.sampler.record_rest(self.crossing, interval, state);
+    }
+
+    fn reads_within(&self, on: &[bool]) -> bool {
+        self.sampler.reads_within(on)
     }
 }
