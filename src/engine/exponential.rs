@@ -512,23 +512,42 @@ fn predict(prior: Option<(&Interface, f64)>, start: &Interface, h: f64, out: &mu
 
 /// Integrates `system` from rest as [`super::integrate_crossing`] does, by
 /// exponential-Hermite steps of about `step` s seen as sub-steps of at most
-/// `substep` s.
+/// `substep` s, counted per span on the first pass's sub-step `base` s
+/// ([`sub_steps_in`]).
 pub fn integrate(
     system: &MultiAxleSystem,
     step: f64,
-    substep: f64,
+    (substep, base): (f64, f64),
     observer: &mut impl CrossingObserver,
 ) -> Result<CrossingEnd, RknError> {
-    if !(step.is_finite() && step > 0.0 && substep.is_finite() && substep > 0.0) {
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if !(positive(step) && positive(substep) && positive(base)) {
         return Err(RknError::InvalidInput {
-            reason: "the exponential step and its sub-step must be positive and finite",
+            reason: "the exponential step and its sub-steps must be positive and finite",
         });
     }
     let mut made = Propagators::default();
     drive(system, observer, &mut |span, interval, state, observer| {
-        let lengths = (step, substep);
+        let lengths = (step, substep, base);
         integrate_span(system, (span, &mut made), interval, state, lengths, observer)
     })
+}
+
+/// How many sub-steps of at most `substep` s a span of `length` s takes:
+/// at `substep = base / 2^r` (a pass `r` halvings finer than the first),
+/// the first pass's count times `2^r`, so that a companion's sub-step ends
+/// hold its run's in every span, and the estimate's window compares the
+/// run's samples with the companion's own, not with its interpolation
+/// between them (`ceil(2x)` falls one short of `2 ceil(x)` about half the
+/// time). A pass coarser than the first (the truncation probe's) counts on
+/// its own sub-step.
+pub fn sub_steps_in(length: f64, substep: f64, base: f64) -> usize {
+    let halvings = (base / substep).log2().round();
+    if (0.0..32.0).contains(&halvings) {
+        (length / base).ceil().max(1.0) as usize * (1_usize << halvings as u32)
+    } else {
+        (length / substep).ceil().max(1.0) as usize
+    }
 }
 
 /// One span `[t0, t1]`: `(steps taken, stopped by the observer)`, the
@@ -538,7 +557,7 @@ fn integrate_span(
     (span, made): (Span<'_>, &mut Propagators),
     (t0, t1): (f64, f64),
     (q, v): (&mut Vec<f64>, &mut Vec<f64>),
-    (step, substep): (f64, f64),
+    (step, substep, base): (f64, f64, f64),
     observer: &mut impl CrossingObserver,
 ) -> Result<(usize, bool), RknError> {
     let length = t1 - t0;
@@ -546,12 +565,11 @@ fn integrate_span(
         return Ok((0, false));
     }
     // Off the deck nothing the observer follows needs sub-steps.
-    let substep = if observer.reads_within(span.on) {
-        substep
+    let subs = if observer.reads_within(span.on) {
+        sub_steps_in(length, substep, base)
     } else {
-        step
+        (length / step).ceil().max(1.0) as usize
     };
-    let subs = (length / substep).ceil().max(1.0) as usize;
     let sub = length / subs as f64;
     let mut per_step = ((step / sub).round() as usize).clamp(1, subs);
     let weight: f64 = system.wheels.iter().map(|w| w.static_load.abs()).sum();
@@ -632,4 +650,33 @@ fn integrate_span(
         done += count;
     }
     Ok((steps, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sub_steps_in;
+
+    /// Every halving doubles every span's sub-steps, never longer than
+    /// asked, whatever the span's length; counting each pass on its own
+    /// sub-step (the rule before) would not nest on about half of them.
+    #[test]
+    fn a_halved_pass_has_twice_the_sub_steps_in_every_span() {
+        let base = 1.6e-3;
+        let mut unnested = 0;
+        for i in 1..=400 {
+            let length = 0.137 * i as f64 / 7.0;
+            let first = sub_steps_in(length, base, base);
+            assert!(length / first as f64 <= base * (1.0 + 1e-12));
+            for r in 1..=3 {
+                let substep = base / f64::from(1 << r);
+                let count = sub_steps_in(length, substep, base);
+                assert_eq!(count, first << r, "length {length}, {r} halvings");
+                assert!(length / count as f64 <= substep * (1.0 + 1e-12));
+            }
+            unnested += usize::from((2.0 * length / base).ceil() as usize != 2 * first);
+        }
+        assert!(unnested > 100, "{unnested} of 400 would not nest");
+        // Coarser than the first pass: its own count.
+        assert_eq!(sub_steps_in(1.0, 2.0 * base, base), (1.0 / (2.0 * base)).ceil() as usize);
+    }
 }
