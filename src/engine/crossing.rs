@@ -360,8 +360,8 @@ impl Crossing {
             Scheme::Dopri54 => integrate_crossing(system, &DOPRI54, control, observer),
             Scheme::Exponential => {
                 let step = pass.step().expect("the exponential step is fixed");
-                let substeps = self.plan.substeps(step);
-                super::exponential::integrate(system, step, substeps, observer)
+                let substep = self.plan.substep(step);
+                super::exponential::integrate(system, step, substep, observer)
             }
         }
     }

@@ -511,42 +511,66 @@ fn predict(prior: Option<(&Interface, f64)>, start: &Interface, h: f64, out: &mu
 }
 
 /// Integrates `system` from rest as [`super::integrate_crossing`] does, by
-/// exponential-Hermite steps of about `step` s seen as sub-steps of at most
-/// `substep` s, counted per span on the first pass's sub-step `base` s
-/// ([`sub_steps_in`]).
+/// exponential-Hermite steps of about `step` s seen as sub-steps of
+/// `substep` s ([`Grid`]).
 pub fn integrate(
     system: &MultiAxleSystem,
     step: f64,
-    (substep, base): (f64, f64),
+    substep: f64,
     observer: &mut impl CrossingObserver,
 ) -> Result<CrossingEnd, RknError> {
-    let positive = |x: f64| x.is_finite() && x > 0.0;
-    if !(positive(step) && positive(substep) && positive(base)) {
+    if !(step.is_finite() && step > 0.0 && substep.is_finite() && substep > 0.0) {
         return Err(RknError::InvalidInput {
-            reason: "the exponential step and its sub-steps must be positive and finite",
+            reason: "the exponential step and its sub-step must be positive and finite",
         });
     }
     let mut made = Propagators::default();
     drive(system, observer, &mut |span, interval, state, observer| {
-        let lengths = (step, substep, base);
+        let lengths = (step, substep);
         integrate_span(system, (span, &mut made), interval, state, lengths, observer)
     })
 }
 
-/// How many sub-steps of at most `substep` s a span of `length` s takes:
-/// at `substep = base / 2^r` (a pass `r` halvings finer than the first),
-/// the first pass's count times `2^r`, so that a companion's sub-step ends
-/// hold its run's in every span, and the estimate's window compares the
-/// run's samples with the companion's own, not with its interpolation
-/// between them (`ceil(2x)` falls one short of `2 ceil(x)` about half the
-/// time). A pass coarser than the first (the truncation probe's) counts on
-/// its own sub-step.
-pub fn sub_steps_in(length: f64, substep: f64, base: f64) -> usize {
-    let halvings = (base / substep).log2().round();
-    if (0.0..32.0).contains(&halvings) {
-        (length / base).ceil().max(1.0) as usize * (1_usize << halvings as u32)
-    } else {
-        (length / substep).ceil().max(1.0) as usize
+/// A span's sub-steps: `full` of `sub` s from its start, then the `last`
+/// one to its end, of `[sub/2, 3 sub/2)` (or the whole span, when shorter).
+/// Every pass's sub-step is the first pass's halved a whole number of
+/// times, so a companion's sub-step ends hold its run's in every span and
+/// the estimate's window compares the run's samples with the companion's
+/// own, not with its interpolation between them. Only the last sub-step's
+/// length is the span's own: the whole steps' propagators are shared
+/// across spans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Whole sub-steps from the start.
+    pub full: usize,
+    /// Their length, s.
+    pub sub: f64,
+    /// The last sub-step's, s.
+    pub last: f64,
+}
+
+impl Grid {
+    /// The grid of sub-steps of `sub` s over `length` s.
+    pub fn new(length: f64, sub: f64) -> Self {
+        let n = (length / sub).floor();
+        let rest = length - n * sub;
+        match n as usize {
+            0 => Self {
+                full: 0,
+                sub,
+                last: length,
+            },
+            n if rest >= 0.5 * sub => Self {
+                full: n,
+                sub,
+                last: rest,
+            },
+            n => Self {
+                full: n - 1,
+                sub,
+                last: sub + rest,
+            },
+        }
     }
 }
 
@@ -557,7 +581,7 @@ fn integrate_span(
     (span, made): (Span<'_>, &mut Propagators),
     (t0, t1): (f64, f64),
     (q, v): (&mut Vec<f64>, &mut Vec<f64>),
-    (step, substep, base): (f64, f64, f64),
+    (step, substep): (f64, f64),
     observer: &mut impl CrossingObserver,
 ) -> Result<(usize, bool), RknError> {
     let length = t1 - t0;
@@ -565,20 +589,15 @@ fn integrate_span(
         return Ok((0, false));
     }
     // Off the deck nothing the observer follows needs sub-steps.
-    let subs = if observer.reads_within(span.on) {
-        sub_steps_in(length, substep, base)
-    } else {
-        (length / step).ceil().max(1.0) as usize
-    };
-    let sub = length / subs as f64;
-    let mut per_step = ((step / sub).round() as usize).clamp(1, subs);
+    let reads = observer.reads_within(span.on);
+    let grid = Grid::new(length, if reads { substep } else { step });
     let weight: f64 = system.wheels.iter().map(|w| w.static_load.abs()).sum();
     let mut stepper = Stepper {
         system,
         span,
-        propagator: made.over(system, sub),
+        propagator: made.over(system, grid.sub),
         made,
-        sub,
+        sub: grid.sub,
         ground: vec![Cubic::default(); system.wheels.len()],
         modal: vec![Cubic::default(); system.modes()],
         nodes: Vec::new(),
@@ -589,94 +608,149 @@ fn integrate_span(
         state: Vec::new(),
         load_scale: weight / system.wheels.len().max(1) as f64,
     };
-    let dim = q.len();
-    let mut here = Interface::new(system);
-    system.interface(&span, t0, (q, v), &mut here);
-    let mut a0 = vec![0.0; dim];
-    system.accel_with(&span, t0, q, v, &mut a0);
-    let mut a1 = vec![0.0; dim];
-    let (mut done, mut steps) = (0, 0);
-    while done < subs {
-        let count = per_step.min(subs - done);
-        let t = t0 + done as f64 * sub;
-        if !stepper.step(t, (q, v), &here, count) {
-            if count == 1 {
-                return Err(RknError::NotConverged { t });
+    let mut walk = Walk::new(system, &stepper.span, t0, (q, v));
+    let mut per_step = ((step / grid.sub).round() as usize).clamp(1, grid.full.max(1));
+    let mut done = 0;
+    while done < grid.full {
+        let count = per_step.min(grid.full - done);
+        let times = |i: usize| t0 + (done + i) as f64 * grid.sub;
+        match walk.step(&mut stepper, (q, v), (count, &times), observer)? {
+            Taken::Stopped => return Ok((walk.steps, true)),
+            Taken::Failed if count == 1 => {
+                return Err(RknError::NotConverged { t: times(0) });
             }
-            per_step = count / 2;
-            continue;
+            Taken::Failed => per_step = count / 2,
+            Taken::Done => done += count,
         }
-        steps += 1;
+    }
+    // The last sub-step alone, so that only its propagator is the span's own.
+    stepper.sub = grid.last;
+    stepper.propagator = stepper.made.over(system, grid.last);
+    let from = t0 + grid.full as f64 * grid.sub;
+    let times = |i: usize| if i == 0 { from } else { t1 };
+    match walk.step(&mut stepper, (q, v), (1, &times), observer)? {
+        Taken::Stopped => Ok((walk.steps, true)),
+        Taken::Failed => Err(RknError::NotConverged { t: from }),
+        Taken::Done => Ok((walk.steps, false)),
+    }
+}
+
+/// What one step came to.
+enum Taken {
+    Done,
+    /// The observer stopped the integration.
+    Stopped,
+    /// Neither the corrections nor the direct solve converged.
+    Failed,
+}
+
+/// A span's progress: the interface and accelerations at the current
+/// state, and the steps taken.
+struct Walk {
+    here: Interface,
+    a0: Vec<f64>,
+    a1: Vec<f64>,
+    steps: usize,
+}
+
+impl Walk {
+    fn new(system: &MultiAxleSystem, span: &Span<'_>, t0: f64, (q, v): (&[f64], &[f64])) -> Self {
+        let mut here = Interface::new(system);
+        system.interface(span, t0, (q, v), &mut here);
+        let mut a0 = vec![0.0; q.len()];
+        system.accel_with(span, t0, q, v, &mut a0);
+        Self {
+            here,
+            a0,
+            a1: vec![0.0; q.len()],
+            steps: 0,
+        }
+    }
+
+    /// One step of `count` sub-steps whose ends are at `times(0..=count)`,
+    /// each shown to `observer`; the state left in `(q, v)`.
+    fn step(
+        &mut self,
+        stepper: &mut Stepper<'_>,
+        (q, v): (&mut Vec<f64>, &mut Vec<f64>),
+        (count, times): (usize, &dyn Fn(usize) -> f64),
+        observer: &mut impl CrossingObserver,
+    ) -> Result<Taken, RknError> {
+        let system = stepper.system;
+        let dim = q.len();
+        if !stepper.step(times(0), (q, v), &self.here, count) {
+            return Ok(Taken::Failed);
+        }
+        self.steps += 1;
         for i in 1..=count {
             let node = &stepper.nodes[2 * dim * i..2 * dim * (i + 1)];
             let prior = &stepper.nodes[2 * dim * (i - 1)..2 * dim * i];
-            let at = if done + i == subs {
-                t1
-            } else {
-                t0 + (done + i) as f64 * sub
-            };
-            let before = if done + i == 1 {
-                t0
-            } else {
-                t0 + (done + i - 1) as f64 * sub
-            };
-            system.accel_with(&span, at, &node[..dim], &node[dim..], &mut a1);
-            if a1.iter().chain(node).any(|x| !x.is_finite()) {
+            let at = times(i);
+            system.accel_with(&stepper.span, at, &node[..dim], &node[dim..], &mut self.a1);
+            if self.a1.iter().chain(node).any(|x| !x.is_finite()) {
                 return Err(RknError::NonFinite { t: at });
             }
             let flow = observer.observe(&Step {
-                t0: before,
+                t0: times(i - 1),
                 t1: at,
                 q0: &prior[..dim],
                 v0: &prior[dim..],
-                a0: &a0,
+                a0: &self.a0,
                 q1: &node[..dim],
                 v1: &node[dim..],
-                a1: &a1,
+                a1: &self.a1,
             });
-            std::mem::swap(&mut a0, &mut a1);
+            std::mem::swap(&mut self.a0, &mut self.a1);
             if flow == Flow::Stop {
                 q.copy_from_slice(&node[..dim]);
                 v.copy_from_slice(&node[dim..]);
-                return Ok((steps, true));
+                return Ok(Taken::Stopped);
             }
         }
         let last = &stepper.nodes[2 * dim * count..2 * dim * (count + 1)];
         q.copy_from_slice(&last[..dim]);
         v.copy_from_slice(&last[dim..]);
-        std::mem::swap(&mut here, &mut stepper.end);
+        std::mem::swap(&mut self.here, &mut stepper.end);
         std::mem::swap(&mut stepper.prior, &mut stepper.end);
-        stepper.prior_step = Some(count as f64 * sub);
-        done += count;
+        stepper.prior_step = Some(count as f64 * stepper.sub);
+        Ok(Taken::Done)
     }
-    Ok((steps, false))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::sub_steps_in;
+    use super::Grid;
 
-    /// Every halving doubles every span's sub-steps, never longer than
-    /// asked, whatever the span's length; counting each pass on its own
-    /// sub-step (the rule before) would not nest on about half of them.
+    /// Every span's grid is whole sub-steps and a last one of
+    /// `[sub/2, 3 sub/2)` that ends it, and a halved pass's nodes hold
+    /// every node of its run, whatever the span's length. Counting each
+    /// pass's sub-steps as `ceil(L/s)`, the rule before, would not nest
+    /// on about half of them.
     #[test]
-    fn a_halved_pass_has_twice_the_sub_steps_in_every_span() {
+    fn a_halved_pass_holds_every_node_of_its_run() {
         let base = 1.6e-3;
         let mut unnested = 0;
         for i in 1..=400 {
             let length = 0.137 * i as f64 / 7.0;
-            let first = sub_steps_in(length, base, base);
-            assert!(length / first as f64 <= base * (1.0 + 1e-12));
-            for r in 1..=3 {
-                let substep = base / f64::from(1 << r);
-                let count = sub_steps_in(length, substep, base);
-                assert_eq!(count, first << r, "length {length}, {r} halvings");
-                assert!(length / count as f64 <= substep * (1.0 + 1e-12));
+            let nodes = |grid: Grid| -> Vec<f64> {
+                let mut t: Vec<f64> = (0..=grid.full).map(|j| j as f64 * grid.sub).collect();
+                t.push(length);
+                t
+            };
+            let run = Grid::new(length, base);
+            assert!(run.last >= 0.5 * base && run.last < 1.5 * base, "{run:?}");
+            let end = run.full as f64 * run.sub + run.last;
+            assert!((end - length).abs() <= 1e-12 * length, "{run:?} over {length}");
+            let companion = nodes(Grid::new(length, 0.5 * base));
+            for t in nodes(run) {
+                assert!(companion.contains(&t), "{t} of {length} not in the companion");
             }
-            unnested += usize::from((2.0 * length / base).ceil() as usize != 2 * first);
+            let own = |s: f64| (length / s).ceil() as usize;
+            unnested += usize::from(own(0.5 * base) != 2 * own(base));
         }
         assert!(unnested > 100, "{unnested} of 400 would not nest");
-        // Coarser than the first pass: its own count.
-        assert_eq!(sub_steps_in(1.0, 2.0 * base, base), (1.0 / (2.0 * base)).ceil() as usize);
+        // Shorter than a sub-step: one.
+        let short = Grid::new(1e-4, base);
+        assert_eq!((short.full, short.last), (0, 1e-4));
     }
 }

@@ -226,13 +226,6 @@ impl Plan {
         step / count
     }
 
-    /// `(sub-step, the first pass's)` of the exponential step's pass at
-    /// `step` s: a span's sub-steps are counted on the first pass's and
-    /// doubled with every halving ([`super::exponential::sub_steps_in`]).
-    pub fn substeps(&self, step: f64) -> (f64, f64) {
-        let first = self.first_step().unwrap_or(step);
-        (self.substep(step), self.substep(first))
-    }
 
     /// The finest error a fixed pass's estimate claims, on each peak's scale
     /// (0: the estimate's own floor, `estimate::RESOLUTION`). The
