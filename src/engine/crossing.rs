@@ -281,6 +281,7 @@ impl Crossing {
         let layout = self.layout();
         let mut maxima = Maxima::new(layout.count());
         let mut sampler = Sampler::new(self, pass.spacing);
+        sampler.ends_off_deck = pass.scheme == Scheme::Exponential;
         sampler.follow_peaks = refine;
         sampler.recorder = record.map(|cap| VehicleRecorder::new(self.system.end_time(), cap));
         // The truncation probe drives its modes by a run's history; the

@@ -23,6 +23,9 @@ pub(super) struct Marks {
 pub(super) struct Sampler {
     /// The longest spacing of the samples, s.
     spacing: f64,
+    /// Whether a step with no wheel on the deck is sampled at its ends
+    /// only (the exponential step's, which resolve the interface).
+    pub ends_off_deck: bool,
     pub recorder: Option<VehicleRecorder>,
     /// Every wheel's force at every sample, for the truncation estimate.
     pub history: Option<ForceHistory>,
@@ -73,6 +76,7 @@ impl Sampler {
             .map(|w| (w.stiffness, w.damping, w.static_load));
         Self {
             spacing,
+            ends_off_deck: false,
             recorder: None,
             history: None,
             follow_peaks: true,
@@ -418,11 +422,15 @@ impl Sampler {
 
     /// Whether the samples between a step's ends matter with the wheels
     /// `on` the deck. Off it every followed quantity is 0 or undefined, so
-    /// only a recorder or a unilateral wheel's switch needs them; a linear
-    /// wheel's loss of contact is then looked for at the steps' ends, which
-    /// resolve the interface by construction.
+    /// only a recorder or a unilateral wheel's switch needs them; with
+    /// [`Self::ends_off_deck`] a linear wheel's loss of contact is then
+    /// looked for at the steps' ends, which resolve the interface by
+    /// construction (an adaptive pair's long steps need not).
     fn reads_within(&self, on: &[bool]) -> bool {
-        on.iter().any(|&o| o) || self.recorder.is_some() || self.contacts.unilateral()
+        !self.ends_off_deck
+            || on.iter().any(|&o| o)
+            || self.recorder.is_some()
+            || self.contacts.unilateral()
     }
 
     /// Offers the recorder, if any, the instants at the pass's spacing over
