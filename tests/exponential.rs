@@ -98,6 +98,67 @@ fn every_peak_agrees_with_the_adaptive_pair_within_the_estimates() {
     }
 }
 
+/// A deck shorter than the gap between two axles vibrates freely while no
+/// wheel is on it: the tractor-semitrailer (axles 3.0 m and 10.6 m
+/// behind its front) on a 5 m span a hundred times softer than the
+/// beam-and-slab deck (so that its modes are slow beside the highest), from
+/// 8 m before it on a class B road.
+/// Its free vibration in the gap is sub-stepped and sampled like any span
+/// on the deck (`MultiAxleSystem::bridge_at_rest`), not stepped over as an
+/// approach is, and every peak is within both estimates of the adaptive
+/// pair. (Stepped over, the gap still stays within, at 0.33 of the
+/// estimates against 0.27: the companion's denser sampling sees what the
+/// run's misses. So this guards the estimate there, not the rule.)
+#[test]
+fn a_deck_vibrating_between_axles_is_sampled() {
+    let extra = [
+        "bridge.span=5.0",
+        "bridge.dx=6.13125e7",
+        "bridge.dy=6.13125e5",
+        "bridge.h=2.4525e6",
+        "solver.m=[1, 2, 3]",
+        "vehicle.start=-8",
+        "road.class=\"B\"",
+        "road.envelope=0.24",
+        "solver.max_error=1",
+    ];
+    let path = "configs/vehicles/tractor-semitrailer.toml";
+    let exponential = run(path, &with(&[EXPONENTIAL], &extra));
+    let reference = run(path, &with(&REFERENCE, &extra));
+    let (worst, ratio) = compare(&exponential, &reference);
+    println!("worst difference {worst:.2e} of its scale, {ratio:.3} of the estimates");
+    assert!(ratio <= 1.0, "{ratio} of the estimates");
+}
+
+/// Writing the time histories changes no number: on a rough approach the
+/// steps are the same with `-o` as without (the recorder reads what they
+/// give), so the two summaries are byte for byte the same.
+#[test]
+fn recording_changes_no_number() {
+    let dir = common::scratch_dir("exponential_recording");
+    let summary = |name: &str, record: bool| {
+        let out = dir.join(name);
+        let mut cmd = bridgedyn();
+        cmd.args(["run", "configs/vehicles/tractor-semitrailer.toml"]);
+        for set in [
+            EXPONENTIAL,
+            "vehicle.start=-20",
+            "road.class=\"B\"",
+            "road.envelope=0.24",
+        ] {
+            cmd.args(["--set", set]);
+        }
+        cmd.arg("--summary").arg(&out);
+        if record {
+            cmd.arg("-o").arg(dir.join("run.mcap"));
+        }
+        let status = cmd.output().unwrap().status;
+        assert!(status.success(), "{status:?}");
+        std::fs::read(&out).unwrap()
+    };
+    assert!(summary("plain.json", false) == summary("recorded.json", true));
+}
+
 /// As the given step halves, the difference from the reference falls at
 /// about the fourth order of the cubic interface: by at least 8 per halving
 /// over two halvings, on the tractor-semitrailer and on the paper's sprung

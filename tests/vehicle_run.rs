@@ -246,10 +246,18 @@ fn a_level_approach_is_not_integrated() {
         ["solver.integrator=\"exponential\"", "solver.max_error=1e-3"],
         ["solver.integrator=\"adaptive\"", "solver.tolerance=1e-8"],
     ];
-    for integrator in schemes {
-        let at_deck = run(&integrator);
-        let early = run(&[&integrator[..], &["vehicle.start=-20"]].concat());
-        assert_eq!(early.steps, at_deck.steps, "{integrator:?}");
+    // At 20 m/s the entry time `−start/v` of a start of −13.1 m rounds so
+    // that the front wheel is 1.8e-15 m past the deck's edge there; the
+    // others land on it exactly.
+    let starts = [
+        "vehicle.start=-20",
+        "vehicle.start=-13.1",
+        "vehicle.start=-2.2",
+    ];
+    for (integrator, start) in schemes.iter().zip(starts.iter().cycle()) {
+        let at_deck = run(integrator);
+        let early = run(&[&integrator[..], &[start]].concat());
+        assert_eq!(early.steps, at_deck.steps, "{integrator:?} {start}");
         let peaks = early.maxima.iter().zip(&at_deck.maxima);
         for (k, (e, d)) in peaks.enumerate() {
             if e.value.is_nan() && d.value.is_nan() {
@@ -263,7 +271,12 @@ fn a_level_approach_is_not_integrated() {
     let rough = ["road.class=\"B\"", "road.envelope=0.24"];
     let at_deck = run(&rough);
     let early = run(&[&rough[..], &["vehicle.start=-20"]].concat());
-    assert!(early.steps.0 > at_deck.steps.0, "{:?} {:?}", early.steps, at_deck.steps);
+    assert!(
+        early.steps.0 > at_deck.steps.0,
+        "{:?} {:?}",
+        early.steps,
+        at_deck.steps
+    );
 }
 
 /// A planar vehicle on the centre lane of the symmetric plate loads both

@@ -41,9 +41,10 @@ pub trait CrossingObserver: Observer {
     /// The vehicle rests in `state` over `interval`, which is not
     /// integrated.
     fn rests(&mut self, _interval: (f64, f64), _state: (&[f64], &[f64])) {}
-    /// Whether it reads a span with the wheels `on` the deck between its
-    /// steps' ends (an integrator may then show it longer steps).
-    fn reads_within(&self, _on: &[bool]) -> bool {
+    /// Whether it reads a span with the wheels `on` the deck, and the
+    /// bridge at rest at its start or not, between its steps' ends (an
+    /// integrator may otherwise show it longer steps).
+    fn reads_within(&self, _on: &[bool], _bridge_at_rest: bool) -> bool {
         true
     }
 }

@@ -20,13 +20,14 @@
 //! (`../shared/INTEGRATOR.md`'s prototype: each correction shrank the
 //! error about 100 times). Where they do not contract the end interface
 //! is solved for by Newton's method on the step's affine map, and a step
-//! that still fails is split in two.
+//! of several sub-steps that still fails is split in two.
 //!
 //! The step is set by what the interface must resolve, not by the highest
-//! mode. Its observers see it as sub-steps of at most the RKN4 step's
-//! length, whose ends are exact propagations of the same cubic: the
+//! mode. Its observers see it as sub-steps of about the RKN4 step's length
+//! ([`Grid`]), whose ends are exact propagations of the same cubic: the
 //! samplers, peaks and contact events read them unchanged, through their
-//! quintic Hermite dense output (`rkn::dense`). No step straddles a span of
+//! quintic Hermite dense output (`rkn::dense`). With no wheel on a deck at
+//! rest a step is its own one sub-step. No step straddles a span of
 //! [`MultiAxleSystem::segments`] or a contact switch.
 
 use super::drive::{CrossingEnd, CrossingObserver, drive};
@@ -147,6 +148,10 @@ impl Cubic {
 #[derive(Default)]
 struct Propagators(Vec<(u64, Rc<Propagator>)>);
 
+/// The most lengths a pass keeps: the shared ones come first, and every
+/// contact switch adds a last sub-step of its own.
+const KEPT_PROPAGATORS: usize = 64;
+
 impl Propagators {
     fn over(&mut self, system: &MultiAxleSystem, length: f64) -> Rc<Propagator> {
         let key = length.to_bits();
@@ -154,7 +159,9 @@ impl Propagators {
             return made.clone();
         }
         let made = Rc::new(Propagator::new(system, length));
-        self.0.push((key, made.clone()));
+        if self.0.len() < KEPT_PROPAGATORS {
+            self.0.push((key, made.clone()));
+        }
         made
     }
 }
@@ -527,16 +534,25 @@ pub fn integrate(
     let mut made = Propagators::default();
     drive(system, observer, &mut |span, interval, state, observer| {
         let lengths = (step, substep);
-        integrate_span(system, (span, &mut made), interval, state, lengths, observer)
+        integrate_span(
+            system,
+            (span, &mut made),
+            interval,
+            state,
+            lengths,
+            observer,
+        )
     })
 }
 
 /// A span's sub-steps: `full` of `sub` s from its start, then the `last`
 /// one to its end, of `[sub/2, 3 sub/2)` (or the whole span, when shorter).
 /// Every pass's sub-step is the first pass's halved a whole number of
-/// times, so a companion's sub-step ends hold its run's in every span and
-/// the estimate's window compares the run's samples with the companion's
-/// own, not with its interpolation between them. Only the last sub-step's
+/// times, so a companion's sub-step ends hold its run's in every span that
+/// starts at a boundary (not after a contact switch, which run and
+/// companion find at slightly different times), and the estimate's window
+/// compares the run's samples with the companion's own, not with its
+/// interpolation between them. Only the last sub-step's
 /// length is the span's own: the whole steps' propagators are shared
 /// across spans.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -588,8 +604,8 @@ fn integrate_span(
     if length <= 0.0 {
         return Ok((0, false));
     }
-    // Off the deck nothing the observer follows needs sub-steps.
-    let reads = observer.reads_within(span.on);
+    // Off a deck at rest nothing the observer follows needs sub-steps.
+    let reads = observer.reads_within(span.on, system.bridge_at_rest(q, v));
     let grid = Grid::new(length, if reads { substep } else { step });
     let weight: f64 = system.wheels.iter().map(|w| w.static_load.abs()).sum();
     let mut stepper = Stepper {
@@ -740,10 +756,16 @@ mod tests {
             let run = Grid::new(length, base);
             assert!(run.last >= 0.5 * base && run.last < 1.5 * base, "{run:?}");
             let end = run.full as f64 * run.sub + run.last;
-            assert!((end - length).abs() <= 1e-12 * length, "{run:?} over {length}");
+            assert!(
+                (end - length).abs() <= 1e-12 * length,
+                "{run:?} over {length}"
+            );
             let companion = nodes(Grid::new(length, 0.5 * base));
             for t in nodes(run) {
-                assert!(companion.contains(&t), "{t} of {length} not in the companion");
+                assert!(
+                    companion.contains(&t),
+                    "{t} of {length} not in the companion"
+                );
             }
             let own = |s: f64| (length / s).ceil() as usize;
             unnested += usize::from(own(0.5 * base) != 2 * own(base));

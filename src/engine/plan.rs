@@ -197,7 +197,8 @@ impl Plan {
     }
 
     /// The fixed pass at `step` s of the integrator: exponential steps seen
-    /// as sub-steps of at most [`Self::substep`], or RKN4 ([`Self::rkn4`]).
+    /// as sub-steps of [`Self::substep`] (`exponential::Grid`), or RKN4
+    /// ([`Self::rkn4`]).
     pub fn fixed(&self, step: f64) -> Pass {
         match self.integrator {
             Integrator::Exponential => Pass {
@@ -225,7 +226,6 @@ impl Plan {
             .max(1.0);
         step / count
     }
-
 
     /// The finest error a fixed pass's estimate claims, on each peak's scale
     /// (0: the estimate's own floor, `estimate::RESOLUTION`). The

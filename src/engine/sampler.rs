@@ -114,7 +114,8 @@ impl Sampler {
         crossing
             .system
             .on_deck_into(0.5 * (step.t0 + step.t1), &mut on);
-        let samples = if self.reads_within(&on) {
+        let at_rest = crossing.system.bridge_at_rest(step.q0, step.v0);
+        let samples = if self.reads_within(&on, at_rest) {
             (h / self.spacing).ceil().max(1.0) as usize
         } else {
             1
@@ -420,16 +421,20 @@ impl Sampler {
         recorder.add_peak(crossing, &now);
     }
 
-    /// Whether the samples between a step's ends matter with the wheels
-    /// `on` the deck. Off it every followed quantity is 0 or undefined, so
-    /// only a recorder or a unilateral wheel's switch needs them; with
-    /// [`Self::ends_off_deck`] a linear wheel's loss of contact is then
-    /// looked for at the steps' ends, which resolve the interface by
-    /// construction (an adaptive pair's long steps need not).
-    fn reads_within(&self, on: &[bool]) -> bool {
+    /// Whether the samples between a step's ends matter, with the wheels
+    /// `on` the deck and the bridge at rest or not. With no wheel on a
+    /// deck at rest the points' responses are 0 and the axles' forces
+    /// undefined; what is left, the total contact force and a linear
+    /// wheel's loss of contact, is then read at the exponential step's ends
+    /// ([`Self::ends_off_deck`]), which resolve the interface by
+    /// construction (its companion's twice as densely, so the estimate
+    /// sees what they miss; an adaptive pair's long steps need not resolve
+    /// it). A unilateral wheel's switches need the interior. The recorder
+    /// records what the steps give, so that `-o` changes no number.
+    fn reads_within(&self, on: &[bool], bridge_at_rest: bool) -> bool {
         !self.ends_off_deck
             || on.iter().any(|&o| o)
-            || self.recorder.is_some()
+            || !bridge_at_rest
             || self.contacts.unilateral()
     }
 
@@ -530,7 +535,7 @@ impl CrossingObserver for StepSampler<'_> {
         self.sampler.record_rest(self.crossing, interval, state);
     }
 
-    fn reads_within(&self, on: &[bool]) -> bool {
-        self.sampler.reads_within(on)
+    fn reads_within(&self, on: &[bool], bridge_at_rest: bool) -> bool {
+        self.sampler.reads_within(on, bridge_at_rest)
     }
 }

@@ -459,10 +459,20 @@ impl MultiAxleSystem {
             .iter()
             .map(|w| self.wheel_position(w, t1))
             .fold(f64::NEG_INFINITY, f64::max);
+        // `t1` is a wheel's entry, where `front` is 0 up to rounding.
         !on.iter().any(|&o| o)
-            && front <= 0.0
+            && front <= 1e-9 * self.span
             && self.initial_offset.iter().all(|&x| x == 0.0)
             && self.surface.level_before(front)
+    }
+
+    /// Whether the bridge is at rest in the state `(q, v)`: every modal
+    /// coordinate and rate exactly 0, as before the first wheel reaches the
+    /// deck (and not in a gap between axles longer than the span, where it
+    /// vibrates freely).
+    pub fn bridge_at_rest(&self, q: &[f64], v: &[f64]) -> bool {
+        let n = self.modes();
+        q[..n].iter().chain(&v[..n]).all(|&x| x == 0.0)
     }
 
     /// The accelerations over `span`: its wheels on the deck, and those off
