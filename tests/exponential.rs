@@ -263,8 +263,8 @@ fn crossing_of(sets: &[String], extra: &[&str]) -> Result<CrossingRun, bridgedyn
 /// Random crossings by the exponential step at its default error control:
 /// every one that exits 0 agrees with the adaptive pair at 1e-11 within
 /// both estimates on every peak. Prints the distribution of the largest
-/// share of the estimates used. (Over 300, all hold: median share 0.186,
-/// maximum 0.464; on 300 more from another seed, 0.187 and 0.459. With the
+/// share of the estimates used. (Over 300, all hold: median share 0.208,
+/// maximum 0.523; on 300 more from another seed, 0.219 and 0.407. With the
 /// peaks' difference alone, without the window of `estimate::window`, two
 /// of the first 300 exceeded their estimates, by 2.41 and 3.27:
 /// `docs/model.md` §6.1.)
