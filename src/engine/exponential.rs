@@ -141,9 +141,9 @@ impl Cubic {
     }
 }
 
-/// The propagators one pass has made, by their length: spans of equal
-/// length (the axles entering and leaving at the same spacing) and whole
-/// steps of one sub-step share them. Each is a pure function of its length,
+/// The propagators one pass has made, by their length: every span's
+/// sub-step and whole steps share them ([`Grid`]), and so do spans whose
+/// last sub-steps are equally long. Each is a pure function of its length,
 /// so a shared one is the one that would have been made.
 #[derive(Default)]
 struct Propagators(Vec<(u64, Rc<Propagator>)>);
