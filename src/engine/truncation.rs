@@ -196,21 +196,29 @@ impl Probe {
             d[s] = shift;
             d_rate[s] = shift_rate;
         }
-        for (i, (dw, dm)) in self.direct.iter_mut().enumerate() {
-            let (sw, sm, per) = (
-                &added.modes.deflection_shape[i],
-                &added.modes.moment_shape[i],
-                &added.per_point[i],
-            );
-            let (mut w_sum, mut m_sum) = (0.0, 0.0);
-            for (j, share) in added.share.iter_mut().enumerate() {
-                let dynamic = x[j] - added.g1[j] / added.p2[j];
-                w_sum += dynamic * sw[j];
-                m_sum += dynamic * sm[j];
-                *share = share.max(dynamic.abs() * per[j]);
+        // Each mode's dynamic part once per sample, and its share over every
+        // point at once: `|d|·max_i per_ij` is `max_i |d|·per_ij` exactly,
+        // as rounding is monotone. Each point's sums keep their order.
+        for (j, share) in added.share.iter_mut().enumerate() {
+            let dynamic = x[j] - added.g1[j] / added.p2[j];
+            added.dynamic[j] = dynamic;
+            *share = share.max(dynamic.abs() * added.per_mode[j]);
+        }
+        // Four points at once: independent sums, each in its mode order.
+        let (deflection, moment) = (&added.modes.deflection_shape, &added.modes.moment_shape);
+        for (chunk, direct) in self.direct.chunks_mut(4).enumerate() {
+            let first = 4 * chunk;
+            let mut sums = [[0.0; 2]; 4];
+            for (j, dynamic) in added.dynamic.iter().enumerate() {
+                for (c, sum) in sums.iter_mut().enumerate().take(direct.len()) {
+                    sum[0] += dynamic * deflection[first + c][j];
+                    sum[1] += dynamic * moment[first + c][j];
+                }
             }
-            dw[s] = w_sum;
-            dm[s] = m_sum;
+            for ((dw, dm), sum) in direct.iter_mut().zip(sums) {
+                dw[s] = sum[0];
+                dm[s] = sum[1];
+            }
         }
     }
 
@@ -306,9 +314,11 @@ struct AddedModes<'a> {
     /// `Y_j(c_w)`; per wheel, `L_jw / M_j`.
     wheels: Vec<(f64, f64, f64, &'a [f64])>,
     loads: Vec<Vec<f64>>,
-    /// `[point][mode]`: the larger of `|S_ij|` over the point's deflection
-    /// and moment scales.
-    per_point: Vec<Vec<f64>>,
+    /// `[mode]`: the largest over the points of `|S_ij|` over the point's
+    /// deflection and moment scales.
+    per_mode: Vec<f64>,
+    /// Scratch: each mode's dynamic part `Φ_j − g_j/p_j²` at the sample.
+    dynamic: Vec<f64>,
     /// The state now and the forcing at the last and this sample.
     x: Vec<f64>,
     v: Vec<f64>,
@@ -352,17 +362,17 @@ impl<'a> AddedModes<'a> {
                 (0..count).map(|j| load[j] / modes.modal_mass[j]).collect()
             })
             .collect();
-        let per_point = scales
-            .points
-            .iter()
-            .enumerate()
-            .map(|(i, &(w, m))| {
-                (0..count)
-                    .map(|j| {
+        let per_mode = (0..count)
+            .map(|j| {
+                scales
+                    .points
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(w, m))| {
                         let (sw, sm) = (modes.deflection_shape[i][j], modes.moment_shape[i][j]);
                         (sw.abs() / w).max(sm.abs() / m)
                     })
-                    .collect()
+                    .fold(f64::NAN, f64::max)
             })
             .collect();
         Self {
@@ -379,7 +389,8 @@ impl<'a> AddedModes<'a> {
             speed_k: modes.wavenumber.iter().map(|k| system.speed * k).collect(),
             wheels,
             loads,
-            per_point,
+            per_mode,
+            dynamic: vec![0.0; count],
             x: vec![0.0; count],
             v: vec![0.0; count],
             g0: vec![0.0; count],
