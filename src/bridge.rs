@@ -50,6 +50,11 @@ pub fn fundamental(scenario: &Scenario) -> Result<f64, Error> {
     })
 }
 
+/// A mode's patch averages `f_j` below this share of its RMS shape `√K_j`
+/// on every lane are rounding: no wheel excites it ([`LaneModes::build_excited`];
+/// an antisymmetric mode's average over a centred patch comes out near 1e-17).
+pub const UNEXCITED: f64 = 1e-12;
+
 /// Modes as the wheels of a vehicle and the output points see them, on
 /// several lanes (`y/b`) at once: per mode `p_j`, `k_j = m π / a` and the
 /// modal mass `ρ a b K_j`; per lane `Y_j(c)` (where a wheel reads the deck,
@@ -102,11 +107,49 @@ impl LaneModes {
         patch: f64,
         ids: &[ModeId],
     ) -> Result<Self, Error> {
+        let rows = Self::rows(scenario, lanes, patch, ids)?;
+        Ok(Self::assemble(scenario, lanes, rows))
+    }
+
+    /// [`Self::build`] of the modes some lane loads, and apart the others
+    /// with their `p_j`: a mode whose patch average `f_j` is below
+    /// [`UNEXCITED`] of its RMS shape `√K_j` on every lane (an antisymmetric
+    /// mode under loads on the centre line) is driven by no wheel, so from
+    /// rest it stays at rest and is not integrated.
+    pub fn build_excited(
+        scenario: &Scenario,
+        lanes: &[f64],
+        patch: f64,
+        ids: &[ModeId],
+    ) -> Result<(Self, Vec<(ModeId, f64)>), Error> {
+        let (excited, unexcited): (Vec<ModeRow>, Vec<ModeRow>) =
+            Self::rows(scenario, lanes, patch, ids)?
+                .into_iter()
+                .partition(|row| {
+                    let rms = row.norm.sqrt();
+                    row.load.iter().any(|f| f.abs() > UNEXCITED * rms)
+                });
+        let resting = unexcited.iter().map(|row| (row.id, row.omega)).collect();
+        Ok((Self::assemble(scenario, lanes, excited), resting))
+    }
+
+    /// The modes `ids` on `lanes` and the scenario's points, by frequency.
+    fn rows(
+        scenario: &Scenario,
+        lanes: &[f64],
+        patch: f64,
+        ids: &[ModeId],
+    ) -> Result<Vec<ModeRow>, Error> {
         let mut rows = match scenario.model {
             BridgeModel::Plate => plate_rows(scenario, lanes, patch, ids)?,
             BridgeModel::Beam => beam_rows(scenario, lanes, patch, ids),
         };
         rows.sort_by(|x, y| x.omega.total_cmp(&y.omega));
+        Ok(rows)
+    }
+
+    /// Rows transposed into per-lane and per-point tables.
+    fn assemble(scenario: &Scenario, lanes: &[f64], rows: Vec<ModeRow>) -> Self {
         let rho_ab = scenario.plate.rho() * scenario.plate.span() * scenario.plate.width();
         let transpose = |count: usize, pick: fn(&ModeRow) -> &Vec<f64>| {
             (0..count)
@@ -114,7 +157,7 @@ impl LaneModes {
                 .collect()
         };
         let points = scenario.output.points.len();
-        Ok(Self {
+        Self {
             ids: rows.iter().map(|r| r.id).collect(),
             omega: rows.iter().map(|r| r.omega).collect(),
             wavenumber: rows.iter().map(|r| r.wavenumber).collect(),
@@ -123,7 +166,7 @@ impl LaneModes {
             load: transpose(lanes.len(), |row| &row.load),
             deflection_shape: transpose(points, |row| &row.deflection),
             moment_shape: transpose(points, |row| &row.moment),
-        })
+        }
     }
 
     /// The number of modes.

@@ -151,6 +151,11 @@ pub struct Summary {
     pub model: String,
     /// Retained modes.
     pub modes: usize,
+    /// Of them, those no wheel excites (a zero patch average on every
+    /// wheel's lane, as antisymmetric modes under a load on the centre
+    /// line): at rest throughout, so not integrated.
+    #[serde(default)]
+    pub unexcited_modes: usize,
     /// The harmonics along the span they belong to.
     pub harmonics: Vec<u32>,
     /// The most modes retained of one harmonic.
@@ -229,16 +234,17 @@ impl Summary {
         };
         let (max, min) = (extreme(0, false), extreme(1, true));
         let d = &run.discretisation;
-        let modes = &crossing.deck.modes;
-        let mut harmonics: Vec<u32> = modes.ids.iter().map(|id| id.0).collect();
+        let retained = crossing.deck.retained_ids();
+        let mut harmonics: Vec<u32> = retained.iter().map(|id| id.0).collect();
         harmonics.sort_unstable();
         harmonics.dedup();
         Self {
             title: context.title,
             model: crossing.deck.model.to_string(),
-            modes: system.modes(),
+            modes: retained.len(),
+            unexcited_modes: crossing.deck.unexcited.len(),
             harmonics,
-            modes_per_harmonic: modes.ids.iter().map(|id| id.1).max().unwrap_or(0),
+            modes_per_harmonic: retained.iter().map(|id| id.1).max().unwrap_or(0),
             integrator: d.scheme.name().to_string(),
             step: d.step_fraction,
             step_s: d.step,

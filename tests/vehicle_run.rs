@@ -279,6 +279,85 @@ fn a_level_approach_is_not_integrated() {
     );
 }
 
+/// Modes no wheel excites cost nothing: a planar vehicle on the centre
+/// lane loads no antisymmetric mode (`Y(−η) = −Y(η)`, by `plate-modes`'
+/// own parity), so those are set apart and not integrated, and the peaks
+/// are those of a lane 1e-7 of the width off centre, where every
+/// mode is integrated and the antisymmetric ones move by about that share.
+/// Fails if a symmetric mode is set apart or an antisymmetric one is
+/// integrated (the sets differ), or if setting them apart moves a peak.
+#[test]
+fn modes_no_wheel_excites_are_not_integrated() {
+    let run = |lane: &str| {
+        let sets = [
+            "solver.m=[1, 2]".to_string(),
+            format!("vehicle.lane={lane}"),
+        ];
+        let scenario = load("tractor-semitrailer", &sets);
+        let crossing = setup::crossing(&scenario).unwrap();
+        let run = crossing
+            .run(Some(20_000), scenario.solver.max_error)
+            .unwrap();
+        (scenario, crossing, run)
+    };
+    let (scenario, centred, on_centre) = run("0.0");
+    let (_, off, off_centre) = run("1e-7");
+    let antisymmetric: Vec<(u32, u32)> = [1, 2]
+        .into_iter()
+        .flat_map(|m| plate_modes::modes(&scenario.plate, m, 5).unwrap())
+        .filter(|mode| mode.parity == plate_modes::Parity::Antisymmetric)
+        .map(|mode| (mode.m, mode.n))
+        .collect();
+    let mut set_apart: Vec<(u32, u32)> = centred.deck.unexcited.iter().map(|(id, _)| *id).collect();
+    set_apart.sort_unstable();
+    assert_eq!(set_apart, antisymmetric);
+    assert_eq!(antisymmetric.len(), 4);
+    assert_eq!(centred.system.modes(), 10 - 4);
+    assert!(off.deck.unexcited.is_empty());
+    assert_eq!(off.system.modes(), 10);
+    // The probe sets apart its own antisymmetric modes too.
+    assert!(!centred.deck.unexcited_probe.is_empty());
+    assert!(off.deck.unexcited_probe.is_empty());
+    let peaks = on_centre.maxima.iter().zip(&off_centre.maxima);
+    for (k, (c, o)) in peaks.enumerate() {
+        if c.value.is_nan() && o.value.is_nan() {
+            continue;
+        }
+        let gap = (c.value - o.value).abs() / on_centre.estimate.scales[k];
+        // 6.1e-6 at 1e-6 off centre: linear in the offset.
+        assert!(gap <= 5e-6, "peak {k} moved by {gap:e}");
+    }
+    // The recorded `phi` keeps every retained mode by frequency, 0 where
+    // set apart, the rest as off centre.
+    let resting: Vec<bool> = off
+        .deck
+        .modes
+        .ids
+        .iter()
+        .map(|id| antisymmetric.contains(id))
+        .collect();
+    let scale = off_centre
+        .samples
+        .iter()
+        .flat_map(|s| s.phi.iter().map(|p| p.abs()))
+        .fold(0.0, f64::max);
+    // The static lines' kinks differ off centre, and with them a few
+    // sample times: compare at the shared ones.
+    let mut shared = 0;
+    for c in &on_centre.samples {
+        let Some(o) = off_centre.samples.iter().find(|o| o.t == c.t) else {
+            continue;
+        };
+        shared += 1;
+        assert_eq!(c.phi.len(), 10);
+        for ((&pc, &po), &rests) in c.phi.iter().zip(&o.phi).zip(&resting) {
+            assert!(!rests || pc == 0.0, "a mode set apart moved: {pc}");
+            assert!((pc - po).abs() <= 1e-5 * scale, "{pc} against {po}");
+        }
+    }
+    assert!(shared > 1000, "{shared} samples at shared times");
+}
+
 /// A planar vehicle on the centre lane of the symmetric plate loads both
 /// edge points alike.
 #[test]

@@ -215,9 +215,13 @@ fn write_table(outcome: &RunOutcome, origin: &str, out: &mut impl Write) -> std:
     let s = &outcome.summary;
     writeln!(out, "# {}", s.title.as_deref().unwrap_or(origin))?;
     let name = s.vehicle.preset.as_deref().unwrap_or("as given");
+    let resting = match s.unexcited_modes {
+        0 => String::new(),
+        count => format!("; {count} of them no wheel excites, not integrated"),
+    };
     writeln!(
         out,
-        "# {} model, {} modes (m = {:?}, n = {}); vehicle {name}: {} DOF, weight {:.4e}",
+        "# {} model, {} modes (m = {:?}, n = {}{resting}); vehicle {name}: {} DOF, weight {:.4e}",
         s.model,
         s.modes,
         s.harmonics,

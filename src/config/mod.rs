@@ -260,10 +260,17 @@ pub enum DampingModel {
 impl BridgeDamping {
     /// `ζ_j` for the retained frequencies `omega` (any order).
     pub fn ratios(&self, omega: &[f64]) -> Vec<f64> {
+        self.ratios_fitted(omega, omega)
+    }
+
+    /// `ζ_j` at the frequencies `omega`, Rayleigh's `α, β` matched at the
+    /// two lowest of `fitted` (the retained set, of which `omega` may be a
+    /// part).
+    pub fn ratios_fitted(&self, omega: &[f64], fitted: &[f64]) -> Vec<f64> {
         match self.model {
             DampingModel::Modal => vec![self.ratio; omega.len()],
             DampingModel::Rayleigh => {
-                let mut sorted = omega.to_vec();
+                let mut sorted = fitted.to_vec();
                 sorted.sort_by(f64::total_cmp);
                 let (w1, w2) = match sorted.as_slice() {
                     [] => return Vec::new(),

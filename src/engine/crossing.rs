@@ -146,7 +146,10 @@ impl Crossing {
         surface: road::Surface,
     ) -> Result<Self, Error> {
         let plate = &scenario.plate;
-        let zeta = scenario.damping.ratios(&deck.modes.omega);
+        let (retained_omega, probed_omega) = deck.fitted_frequencies();
+        let zeta = scenario
+            .damping
+            .ratios_fitted(&deck.modes.omega, &retained_omega);
         let system = MultiAxleSystem::new(
             &deck,
             &vehicle,
@@ -174,14 +177,14 @@ impl Crossing {
             over_p2(&deck.modes.deflection_shape),
             over_p2(&deck.modes.moment_shape),
         );
-        let all: Vec<f64> = deck
-            .modes
-            .omega
+        // As before the unexcited modes were set apart: fitted to the
+        // retained and probed modes together.
+        let fitted: Vec<f64> = retained_omega
             .iter()
-            .chain(&deck.probe.omega)
+            .chain(&probed_omega)
             .copied()
             .collect();
-        let probe_damping = scenario.damping.ratios(&all)[deck.modes.len()..].to_vec();
+        let probe_damping = scenario.damping.ratios_fitted(&deck.probe.omega, &fitted);
         let mut crossing = Self {
             probe_damping,
             probe: None,

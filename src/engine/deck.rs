@@ -19,6 +19,11 @@ pub struct Deck {
     pub modes: LaneModes,
     /// Modes beyond the retained ones, for the truncation estimate.
     pub probe: LaneModes,
+    /// The retained modes no wheel excites, with their `p_j`: at rest
+    /// throughout, so not integrated ([`LaneModes::build_excited`]).
+    pub unexcited: Vec<(ModeId, f64)>,
+    /// The probed modes no wheel excites, with their `p_j`.
+    pub unexcited_probe: Vec<(ModeId, f64)>,
     /// The distinct wheel lanes, `y/b`.
     pub lanes: Vec<f64>,
     /// `[lane][point]`: the output points' static lines under a patch on
@@ -66,9 +71,13 @@ impl Deck {
             .collect::<Result<_, _>>()?;
         let (lines, centre_lines) = (Arc::new(lines), Arc::new(centre_lines));
         let plate = &scenario.plate;
+        let (modes, unexcited) = LaneModes::build_excited(scenario, lanes, patch, retained)?;
+        let (probe, unexcited_probe) = LaneModes::build_excited(scenario, lanes, patch, probe)?;
         Ok(Self {
-            modes: LaneModes::build(scenario, lanes, patch, retained)?,
-            probe: LaneModes::build(scenario, lanes, patch, probe)?,
+            modes,
+            probe,
+            unexcited,
+            unexcited_probe,
             lanes: lanes.to_vec(),
             lines,
             centre_lines,
@@ -91,11 +100,59 @@ impl Deck {
         retained: &[ModeId],
         probe: &[ModeId],
     ) -> Result<Self, Error> {
+        let (modes, unexcited) = LaneModes::build_excited(scenario, &self.lanes, patch, retained)?;
+        let (probe, unexcited_probe) =
+            LaneModes::build_excited(scenario, &self.lanes, patch, probe)?;
         Ok(Self {
-            modes: LaneModes::build(scenario, &self.lanes, patch, retained)?,
-            probe: LaneModes::build(scenario, &self.lanes, patch, probe)?,
+            modes,
+            probe,
+            unexcited,
+            unexcited_probe,
             ..self.clone()
         })
+    }
+
+    /// Every retained mode's id, the unexcited ones included.
+    pub fn retained_ids(&self) -> Vec<ModeId> {
+        let resting = self.unexcited.iter().map(|(id, _)| *id);
+        self.modes.ids.iter().copied().chain(resting).collect()
+    }
+
+    /// Every retained mode's coordinate by frequency, from the integrated
+    /// ones `q` (0 for the modes no wheel excites, which stay at rest).
+    pub fn retained_coordinates(&self, q: &[f64]) -> Vec<f64> {
+        let mut all = Vec::with_capacity(q.len() + self.unexcited.len());
+        let (mut integrated, mut resting) = (
+            q.iter().zip(&self.modes.omega).peekable(),
+            self.unexcited.iter().peekable(),
+        );
+        loop {
+            let take_integrated = match (integrated.peek(), resting.peek()) {
+                (None, None) => return all,
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (Some((_, omega)), Some((_, rest))) => **omega <= *rest,
+            };
+            if take_integrated {
+                all.push(*integrated.next().expect("peeked").0);
+            } else {
+                resting.next();
+                all.push(0.0);
+            }
+        }
+    }
+
+    /// Every retained mode's `p_j` (the unexcited ones last), as damping
+    /// is fitted to them, and the same for the probed modes.
+    pub fn fitted_frequencies(&self) -> (Vec<f64>, Vec<f64>) {
+        let all = |modes: &LaneModes, resting: &[(ModeId, f64)]| -> Vec<f64> {
+            let rest = resting.iter().map(|(_, omega)| *omega);
+            modes.omega.iter().copied().chain(rest).collect()
+        };
+        (
+            all(&self.modes, &self.unexcited),
+            all(&self.probe, &self.unexcited_probe),
+        )
     }
 
     /// The index in [`Self::lanes`] of each of `wheel_lanes`.

@@ -237,6 +237,6 @@ fn sample(crossing: &Crossing, now: &Instant<'_>) -> VehicleSample {
         interaction_force: now.values[0],
         wheels,
         points,
-        phi: now.q[..n].to_vec(),
+        phi: crossing.deck.retained_coordinates(&now.q[..n]),
     }
 }

@@ -47,7 +47,7 @@ pub fn run(
             estimate: run.truncation,
             bound: target,
             rounds: round,
-            modes: crossing.deck.modes.len(),
+            modes: crossing.deck.retained_ids().len(),
             reason,
         };
         if round + 1 >= MAX_ROUNDS {
@@ -79,7 +79,7 @@ fn grow(crossing: &Crossing, run: &CrossingRun, target: f64) -> Result<Vec<ModeI
                 .to_string(),
         );
     }
-    let mut ids = crossing.deck.modes.ids.clone();
+    let mut ids = crossing.deck.retained_ids();
     ids.extend(added);
     if ids.len() > MAX_MODES {
         return Err(format!(

@@ -150,7 +150,7 @@ pub fn modes_schema() -> Value {
                 "phi",
                 array(
                     json!({"type": "number"}),
-                    "modal coordinates, ordered by frequency",
+                    "every retained mode's coordinate, ordered by frequency (0 for those no wheel excites)",
                 ),
             ),
         ],
@@ -237,6 +237,10 @@ pub fn summary_schema() -> Value {
                 json!({"type": "string", "enum": ["plate", "beam"]}),
             ),
             ("modes", json!({"type": "integer", "minimum": 1})),
+            (
+                "unexcited_modes",
+                count("of the retained modes, those no wheel excites: at rest, not integrated"),
+            ),
             (
                 "harmonics",
                 array(
