@@ -2,12 +2,15 @@
 //! tractor-semitrailer (8 DOF, 5 wheels) crossing the beam-and-slab bridge at
 //! 20 m/s on the centre lane, integrated by RKN4 span by span. `crossing` at
 //! a tenth of the shortest period among the bridge's and the vehicle's
-//! modes; `modes_N` over 5, 15 and 45 modes at one step for all three (a
+//! modes; `modes_N` over 5, 15 and 45 modes (off the centre line, so that
+//! all are integrated) at one step for all three (a
 //! tenth of the 45-mode system's shortest period), to show the cost per step
-//! growing with modes × wheels.
+//! growing with modes × wheels; `exponential_modes_N` the same by the
+//! exponential step of a tenth of the vehicle's shortest period in
+//! sub-steps of that RKN4 step.
 
 use bridgedyn::config;
-use bridgedyn::engine::{MultiAxleSystem, integrate_crossing, setup};
+use bridgedyn::engine::{MultiAxleSystem, exponential, integrate_crossing, setup};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rkn::{Ignore, StepControl, tableau::RKN4};
 use std::hint::black_box;
@@ -15,6 +18,19 @@ use std::path::Path;
 
 fn system(harmonics: &str) -> MultiAxleSystem {
     tracked_system(harmonics, false)
+}
+
+/// The tractor-semitrailer on `harmonics`, a tenth of the width off the
+/// centre line, where its wheels excite every mode (on the centre line the
+/// antisymmetric ones are not integrated).
+fn off_centre_system(harmonics: &str) -> MultiAxleSystem {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/vehicles/tractor-semitrailer.toml");
+    let overrides = [format!("solver.m={harmonics}"), "vehicle.lane=0.1".into()];
+    let scenario = config::load(&path, &overrides).unwrap();
+    let system = setup::crossing(&scenario).unwrap().system;
+    assert_eq!(system.modes(), 5 * harmonics.split(',').count());
+    system
 }
 
 /// The tractor-semitrailer on `harmonics`; with `tracked`, each of its five
@@ -66,16 +82,36 @@ fn bench_coupled(c: &mut Criterion) {
         (15, "[1, 2, 3]"),
         (45, "[1, 2, 3, 4, 5, 6, 7, 8, 9]"),
     ];
-    let widest = system(all[2].1);
+    let widest = off_centre_system(all[2].1);
     let highest = widest.p2.iter().fold(0.0f64, |m, p2| m.max(p2.sqrt()));
     let control = StepControl::Fixed {
         step: 0.1 * 2.0 * std::f64::consts::PI / highest,
     };
+    // The exponential step of a tenth of the vehicle's shortest period,
+    // shown to no observer in sub-steps of that same RKN4 step.
+    let exponential_step = 0.1 / 12.127_094;
+    let StepControl::Fixed { step: substep } = control else {
+        unreachable!("a fixed step")
+    };
     for (modes, harmonics) in all {
-        let system = system(harmonics);
+        let system = off_centre_system(harmonics);
         c.bench_function(&format!("coupled/modes_{modes}_same_step"), |b| {
             b.iter(|| integrate_crossing(black_box(&system), &RKN4, control, &mut Ignore).unwrap())
         });
+        c.bench_function(
+            &format!("coupled/exponential_modes_{modes}_same_substep"),
+            |b| {
+                b.iter(|| {
+                    exponential::integrate(
+                        black_box(&system),
+                        exponential_step,
+                        substep,
+                        &mut Ignore,
+                    )
+                    .unwrap()
+                })
+            },
+        );
     }
     // Twice the wheels at 15 modes, at the same step.
     let ten_wheels = tracked_system(all[1].1, true);
