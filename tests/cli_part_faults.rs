@@ -389,16 +389,30 @@ fn shards_killed_at_random_moments_are_finished_by_resume() {
             .collect()
     };
     // Kills that caught a shard at work leave a temporary (SIGKILL cannot
-    // be caught); the shard's next run removes it.
+    // be caught); the shard's next run removes it. Every other kill waits
+    // for the temporary to appear first, so that some land mid-work
+    // however the machine's load stretches or shrinks the shards against
+    // the whole run's timing (in the full suite all 30 once missed).
     let mut caught = 0;
     for (k, part) in parts.iter().enumerate() {
-        for _ in 0..10 {
+        for attempt in 0..10 {
             let mut child = run(k + 1, part, &[])
                 .stdout(std::process::Stdio::null())
                 .stderr(std::process::Stdio::null())
                 .spawn()
                 .unwrap();
-            let wait = random.below(span + span / 4) as u64;
+            let wait = if attempt % 2 == 1 {
+                let began = std::time::Instant::now();
+                while temporaries().is_empty()
+                    && child.try_wait().unwrap().is_none()
+                    && began.elapsed().as_micros() < 4 * span as u128
+                {
+                    std::thread::sleep(std::time::Duration::from_micros(200));
+                }
+                random.below(span / 8 + 1) as u64
+            } else {
+                random.below(span + span / 4) as u64
+            };
             std::thread::sleep(std::time::Duration::from_micros(wait));
             child.kill().unwrap();
             child.wait().unwrap();
