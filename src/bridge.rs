@@ -52,7 +52,8 @@ pub fn fundamental(scenario: &Scenario) -> Result<f64, Error> {
 
 /// A mode's patch averages `f_j` below this share of its RMS shape `√K_j`
 /// on every lane are rounding: no wheel excites it ([`LaneModes::build_excited`];
-/// an antisymmetric mode's average over a centred patch comes out near 1e-17).
+/// the shipped tractor's antisymmetric modes average exactly 0 over its
+/// centred patches; the margin is for rounding elsewhere).
 pub const UNEXCITED: f64 = 1e-12;
 
 /// Modes as the wheels of a vehicle and the output points see them, on
