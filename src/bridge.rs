@@ -101,19 +101,8 @@ struct ModeRow {
 impl LaneModes {
     /// The modes `ids` of `scenario`'s bridge (its model and plate) on
     /// `lanes`, with square patches of half-side `patch · a`, at the
-    /// scenario's output points.
-    pub fn build(
-        scenario: &Scenario,
-        lanes: &[f64],
-        patch: f64,
-        ids: &[ModeId],
-    ) -> Result<Self, Error> {
-        let rows = Self::rows(scenario, lanes, patch, ids)?;
-        Ok(Self::assemble(scenario, lanes, rows))
-    }
-
-    /// [`Self::build`] of the modes some lane loads, and apart the others
-    /// with their `p_j`: a mode whose patch average `f_j` is below
+    /// scenario's output points: those some lane loads, and apart the
+    /// others with their `p_j`. A mode whose patch average `f_j` is below
     /// [`UNEXCITED`] of its RMS shape `√K_j` on every lane (an antisymmetric
     /// mode under loads on the centre line) is driven by no wheel, so from
     /// rest it stays at rest and is not integrated.
