@@ -93,20 +93,21 @@ pub enum Error {
         advice: String,
     },
 
-    /// The engine could not grow the modes until the truncation estimate
-    /// met its bound.
+    /// The engine could not grow the modes until the truncation and
+    /// integration estimates together met the bound.
     #[error(
-        "the modal truncation estimate is still {estimate:.2e} (relative), above half of \
-         solver.max_error ({bound:e}), after {rounds} round(s) of adding modes to {modes}: \
-         {reason}; give solver.m and solver.n to choose the modes yourself (a truncation \
-         estimate above solver.max_error is then only warned of), or raise solver.max_error"
+        "the modal truncation estimate {estimate:.2e} and the integration estimate \
+         {integration:.2e} (relative) together still exceed solver.max_error ({bound:e}) on \
+         {modes} modes, after {rounds} run(s) choosing them: {reason}; {advice}"
     )]
     ModesStopped {
         estimate: f64,
+        integration: f64,
         bound: f64,
         rounds: usize,
         modes: usize,
         reason: String,
+        advice: String,
     },
 
     /// Some cases of a sweep failed; the outputs hold every case, the failed

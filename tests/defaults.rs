@@ -294,3 +294,103 @@ fn defaults_give_a_right_answer_by_themselves() {
         "{truncations} compared with many modes"
     );
 }
+
+/// With the modes left to the engine, the run it settles on holds its two
+/// estimates together within the bound (`docs/model.md` §8.3), and a finer
+/// step on a richer set of modes, run as a model of its own, agrees with it
+/// within them. The shipped tractor-semitrailer on the beam from 20 m
+/// before it, on class B roads under a 0.24 m envelope, at
+/// `max_error = 1e-4`: the engine grows the modes on most of these seeds,
+/// accepts some with a truncation estimate above half the bound, and on
+/// seed 20 refines the step into what the modes leave (on the same modes,
+/// the step that holds `max_error` alone does not hold both). The
+/// reference's top mode sets its step: a tenth of its shortest period,
+/// finer than the run's.
+#[test]
+fn grown_modes_hold_both_estimates_within_the_bound() {
+    let max_error = 1e-4;
+    let (mut grown, mut past_half, mut refined_into_the_rest) = (0, 0, 0);
+    for seed in [1, 2, 3, 4, 5, 20] {
+        let sets: Vec<String> = [
+            "bridge.model=\"beam\"".to_string(),
+            "vehicle.preset=\"tractor-semitrailer\"".into(),
+            "vehicle.speed=20".into(),
+            "vehicle.start=-20".into(),
+            "road.class=\"B\"".into(),
+            "road.envelope=0.24".into(),
+            format!("road.seed={seed}"),
+            format!("solver.max_error={max_error}"),
+        ]
+        .into();
+        let s = scenario(&sets);
+        let (crossing, result) = run(&s).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let both = result.error_estimate + result.truncation_estimate;
+        assert!(
+            both <= max_error,
+            "seed {seed}: estimates {:e} + {:e} above {max_error:e}",
+            result.error_estimate,
+            result.truncation_estimate
+        );
+        grown += usize::from(result.modes > 5);
+        past_half += usize::from(result.truncation_estimate > 0.5 * max_error);
+        let plain = crossing
+            .run(None, max_error)
+            .expect("the same modes at max_error");
+        if plain.estimate.relative + plain.truncation > max_error {
+            assert!(result.refinements > plain.discretisation.refinements);
+            refined_into_the_rest += 1;
+        }
+        let rich = many_modes(&s, &result).expect("a beam's richer set is cheap");
+        let (_, many) = run(&rich).unwrap_or_else(|e| panic!("seed {seed} richer: {e}"));
+        let what = format!("seed {seed}, {} modes", result.modes);
+        let t = result.truncation_estimate;
+        compare(&result, &many, &what, &|e, er, scale| t * scale + e + er);
+        compare(&result, &many, &what, &|_, er, scale| {
+            max_error * scale + er
+        });
+    }
+    assert!(grown >= 3, "{grown} of 6 runs grew the modes");
+    assert!(
+        past_half >= 1,
+        "{past_half} of 6 accepted past half the bound"
+    );
+    assert!(refined_into_the_rest >= 1, "no run refined into the rest");
+}
+
+/// A run whose growth stops above the bound names an exact
+/// `--set solver.max_error=…` that its last modes meet, and that setting
+/// gets the run through: the quarter-car on the beam at
+/// `max_error = 1e-5`, where five rounds of growing the modes leave the
+/// estimates at about 1.8e-5 together.
+#[test]
+fn stopped_growth_names_the_bound_that_holds() {
+    let base: Vec<String> = [
+        "bridge.model=\"beam\"".to_string(),
+        "vehicle.preset=\"quarter-car\"".into(),
+        "vehicle.speed=20".into(),
+        "road.class=\"B\"".into(),
+    ]
+    .into();
+    let mut sets = base.clone();
+    sets.push("solver.max_error=1e-5".into());
+    let message = match run(&scenario(&sets)) {
+        Err(e @ Error::ModesStopped { .. }) => e.to_string(),
+        Err(e) => panic!("stopped otherwise: {e}"),
+        Ok((_, r)) => panic!(
+            "ran through: estimates {:e} + {:e}",
+            r.error_estimate, r.truncation_estimate
+        ),
+    };
+    let advised = message
+        .split("--set solver.max_error=")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no exact --set: {message}"));
+    let bound: f64 = advised
+        .parse()
+        .unwrap_or_else(|_| panic!("{advised}: {message}"));
+    let mut sets = base;
+    sets.push(format!("solver.max_error={advised}"));
+    let (_, result) = run(&scenario(&sets)).unwrap_or_else(|e| panic!("at {advised}: {e}"));
+    assert!(result.error_estimate + result.truncation_estimate <= bound);
+}

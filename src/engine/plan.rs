@@ -503,3 +503,11 @@ pub fn round_down(x: f64) -> String {
     let value: f64 = format!("{digits}e{exponent}").parse().unwrap_or(x);
     display_number(value)
 }
+
+/// `x` rounded up to two significant figures, for advice.
+pub fn round_up(x: f64) -> String {
+    let exponent = x.log10().floor() - 1.0;
+    let digits = (x / 10f64.powf(exponent)).ceil();
+    let value: f64 = format!("{digits}e{exponent}").parse().unwrap_or(x);
+    display_number(value)
+}

@@ -6,7 +6,7 @@
 use super::crossing::{Crossing, PassPeaks};
 use super::estimate::Estimate;
 use super::peaks::Maximum;
-use super::plan::{CostLimit, Pass, Scheme, round_down};
+use super::plan::{CostLimit, Pass, Scheme, round_down, round_up};
 use super::record::VehicleSample;
 use super::truncation::{Probe, ProbeScales};
 use crate::Error;
@@ -451,12 +451,4 @@ fn run_scheme(plan: &super::plan::Plan) -> Scheme {
     } else {
         Scheme::Rkn64
     }
-}
-
-/// `x` rounded up to two significant figures, for advice.
-fn round_up(x: f64) -> String {
-    let exponent = x.log10().floor() - 1.0;
-    let digits = (x / 10f64.powf(exponent)).ceil();
-    let value: f64 = format!("{digits}e{exponent}").parse().unwrap_or(x);
-    display_number(value)
 }

@@ -1,21 +1,32 @@
 //! Choosing the modes when the user has not: with neither `solver.m` nor
 //! `solver.n` given, the engine starts from the paper's set (the first
 //! harmonic's five modes; the beam's first five) and grows it until the
-//! truncation estimate ([`super::truncation`]) is within half of
-//! `solver.max_error`.
+//! run's two estimates together are within `solver.max_error`,
+//!
+//! `ε_step + ε_modes <= max_error`,
+//!
+//! the integration estimate ([`super::estimate`]) and the truncation
+//! estimate ([`super::truncation`]) on the same scales, so that a finer step
+//! and more modes together move no peak further than the bound. Once
+//! `ε_modes` is within half the bound the modes are enough, and what is left
+//! of it goes to the step: a run whose `ε_step` exceeds the rest is rerun
+//! with the step refined into it.
 //!
 //! Each round runs the crossing, ranks the probed modes by their
 //! importance (the largest share of a scale each moves on its own), and
 //! retains all but the least important, whose importances together stay
-//! below a quarter of the bound: the rest of the estimate's budget is for
-//! the modes beyond the probe and the first-order coupling. A mode whose
+//! below a quarter of the bound, divided by how many times the probed
+//! change exceeds their sum where the coupled pass amplifies it: the rest
+//! of the estimate's budget is for the modes beyond the probe and the
+//! first-order coupling. A mode whose
 //! patch straddles one of its nodal lines under a sprung wheel cannot be
 //! retained ([`super::crossing`]'s reciprocity), nor can more modes than
 //! [`MAX_MODES`]; growth stops after [`MAX_ROUNDS`] rounds.
 
 use super::crossing::Crossing;
+use super::plan::round_up;
 use super::run::CrossingRun;
-use super::truncation::probe_modes;
+use super::truncation::{SAFETY, probe_modes};
 use crate::Error;
 use crate::bridge::ModeId;
 use crate::config::Scenario;
@@ -39,16 +50,24 @@ pub fn run(
     let max_error = scenario.solver.max_error;
     let target = 0.5 * max_error;
     for round in 0.. {
-        let run = crossing.run(record, max_error)?;
-        if scenario.solver.modes_given || run.truncation <= target {
+        let mut run = crossing.run(record, max_error)?;
+        if scenario.solver.modes_given {
+            return Ok((crossing, run));
+        }
+        if !within(&run, max_error) && run.truncation <= target {
+            run = refined_into(&crossing, &run, record, max_error)?;
+        }
+        if within(&run, max_error) {
             return Ok((crossing, run));
         }
         let stopped = |reason: String| Error::ModesStopped {
             estimate: run.truncation,
-            bound: target,
-            rounds: round,
+            integration: run.estimate.relative,
+            bound: max_error,
+            rounds: round + 1,
             modes: crossing.deck.retained_ids().len(),
             reason,
+            advice: advice(&crossing, &run),
         };
         if round + 1 >= MAX_ROUNDS {
             return Err(stopped(format!("{MAX_ROUNDS} rounds of growing the modes")));
@@ -59,25 +78,106 @@ pub fn run(
     unreachable!("the loop returns")
 }
 
+/// Whether `run`'s integration and truncation estimates together are within
+/// `max_error`.
+fn within(run: &CrossingRun, max_error: f64) -> bool {
+    run.estimate.relative + run.truncation <= max_error
+}
+
+/// `run` rerun with its step refined until its integration estimate fits
+/// in what its truncation estimate leaves of `max_error` (at least half of
+/// it); a cost limit is reported against the whole bound. The refined run's
+/// own truncation estimate may differ a little: the caller judges it again.
+fn refined_into(
+    crossing: &Crossing,
+    run: &CrossingRun,
+    record: Option<usize>,
+    max_error: f64,
+) -> Result<CrossingRun, Error> {
+    crossing
+        .run(record, max_error - run.truncation)
+        .map_err(|e| match e {
+            Error::RefinementStopped {
+                what,
+                estimate,
+                refinements,
+                step,
+                seconds,
+                limit,
+                ..
+            } => Error::RefinementStopped {
+                advice: format!(
+                    "raise the bound, --set solver.max_error={}",
+                    round_up((estimate + run.truncation).min(1.0))
+                ),
+                what,
+                estimate: estimate + run.truncation,
+                bound: max_error,
+                refinements,
+                step,
+                seconds,
+                limit: format!(
+                    "{limit} (its estimate here includes the modal truncation estimate {:.1e})",
+                    run.truncation
+                ),
+            },
+            other => other,
+        })
+}
+
+/// The ways on from a run whose estimates stopped above the bound: a bound
+/// these modes meet, or the modes chosen by hand, as the grown
+/// set's harmonics and modes per harmonic suggest (a rectangular set may
+/// hold a mode the coupling refuses, so it is no exact `--set`).
+fn advice(crossing: &Crossing, run: &CrossingRun) -> String {
+    let ids = crossing.deck.retained_ids();
+    let mut harmonics: Vec<u32> = ids.iter().map(|id| id.0).collect();
+    harmonics.sort_unstable();
+    harmonics.dedup();
+    let per_harmonic = ids.iter().map(|id| id.1).max().unwrap_or(1);
+    let list: Vec<String> = harmonics.iter().map(|m| m.to_string()).collect();
+    // Twice the truncation estimate, so that at these modes the step can be
+    // refined into the rest of the bound.
+    let bound = (run.estimate.relative + run.truncation).max(2.0 * run.truncation);
+    format!(
+        "--set solver.max_error={} would accept these modes; or choose the modes yourself with \
+         solver.m and solver.n (these are of the harmonics [{}], up to {per_harmonic} each), and \
+         a truncation estimate above solver.max_error is then only warned of",
+        round_up(bound.min(1.0)),
+        list.join(", ")
+    )
+}
+
 /// The grown set of modes, or why there is none.
+///
+/// The probe's importances are each mode's first-order move on its own,
+/// before the vehicle answers it. Where the estimate exceeds their sum, the
+/// coupled pass has amplified them (a wheel's hop near resonance: the
+/// tractor on the beam at `max_error = 1e-4` moved its axle forces 20 times
+/// the sum), and the modes left out stay within the budget so amplified.
 fn grow(crossing: &Crossing, run: &CrossingRun, target: f64) -> Result<Vec<ModeId>, String> {
     let probe = &crossing.deck.probe;
     let mut ranked: Vec<(usize, f64)> = run.probe_importance.iter().copied().enumerate().collect();
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let (mut left_out, mut added) = (0.0, Vec::new());
+    let budget = 0.5 * target / amplification(run);
+    let (mut left_out, mut added, mut refused) = (0.0, Vec::new(), 0);
     for (j, importance) in ranked {
-        if left_out + importance <= 0.5 * target {
+        if left_out + importance <= budget {
             left_out += importance;
         } else if reciprocal(crossing, j) {
             added.push(probe.ids[j]);
+        } else {
+            refused += 1;
         }
     }
     if added.is_empty() {
-        return Err(
+        return Err(if refused > 0 {
             "the modes that matter have a nodal line under a sprung wheel's patch, so the \
              paper's coupling cannot retain them"
-                .to_string(),
-        );
+                .to_string()
+        } else {
+            "no probed mode moves a peak on its own".to_string()
+        });
     }
     let mut ids = crossing.deck.retained_ids();
     ids.extend(added);
@@ -88,6 +188,18 @@ fn grow(crossing: &Crossing, run: &CrossingRun, target: f64) -> Result<Vec<ModeI
         ));
     }
     Ok(ids)
+}
+
+/// How many times the probed change exceeds the sum of the probed modes'
+/// own moves (at least 1).
+fn amplification(run: &CrossingRun) -> f64 {
+    let explained: f64 = run.probe_importance.iter().sum();
+    let change = run.truncation / SAFETY;
+    if explained > 0.0 && change > explained {
+        change / explained
+    } else {
+        1.0
+    }
 }
 
 /// Whether probed mode `j` loads and reads every sprung wheel's lane with
