@@ -44,8 +44,8 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            run's MCAP (default 20000, 1 to 10000000)
   [solver] m: harmonics (1 to 500) and n: modes per harmonic (1 to 200);
            give neither and the engine picks modes until truncation_estimate
-           and error_estimate together are within max_error (from [1] and
-           5); give either (the other
+           is within max_error/2, and with error_estimate within max_error
+           (from [1] and 5); give either (the other
            defaults to [1] or 5) and they are the model, with a warning when
            truncation_estimate exceeds max_error; series_tolerance (default
            1e-10, (0, 1e-3]); step: RKN4 step as a fraction of the shortest
@@ -329,8 +329,8 @@ makes unstable, exits 3 with the exact --set to try, and prints nothing
 else. Peaks are found on the continuous solution; each has its integration
 error, estimated against a more accurate companion pass. With neither
 solver.m nor solver.n given, the engine also picks the modes, until the
-modal truncation_estimate and the integration estimate together are within
-max_error.
+modal truncation_estimate is within max_error/2, and with the integration
+estimate within max_error.
 solver.integrator = \"exponential\" advances every mode and the vehicle
 exactly for a cubic-Hermite interface instead, with steps set by the vehicle
 and the road, not the highest mode (its solver.step is a fraction of

@@ -93,12 +93,13 @@ pub enum Error {
         advice: String,
     },
 
-    /// The engine could not grow the modes until the truncation and
-    /// integration estimates together met the bound.
+    /// The engine could not grow the modes until the truncation estimate
+    /// was within half the bound and the two estimates together within it.
     #[error(
-        "the modal truncation estimate {estimate:.2e} and the integration estimate \
-         {integration:.2e} (relative) together still exceed solver.max_error ({bound:e}) on \
-         {modes} modes, after {rounds} run(s) choosing them: {reason}; {advice}"
+        "the modal truncation estimate is still {estimate:.2e} (relative), with the \
+         integration estimate {integration:.2e}, where solver.max_error = {bound:e} allows half \
+         of the bound for the first and all of it for the two together, on {modes} modes after \
+         {rounds} run(s) choosing them: {reason}; {advice}"
     )]
     ModesStopped {
         estimate: f64,

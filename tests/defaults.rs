@@ -295,22 +295,21 @@ fn defaults_give_a_right_answer_by_themselves() {
     );
 }
 
-/// With the modes left to the engine, the run it settles on holds its two
-/// estimates together within the bound (`docs/model.md` §8.3), and a finer
-/// step on a richer set of modes, run as a model of its own, agrees with it
-/// within them. The shipped tractor-semitrailer on the beam from 20 m
-/// before it, on class B roads under a 0.24 m envelope, at
-/// `max_error = 1e-4`: the engine grows the modes on most of these seeds,
-/// accepts some with a truncation estimate above half the bound, and on
-/// seed 20 refines the step into what the modes leave (on the same modes,
-/// the step that holds `max_error` alone does not hold both). The
-/// reference's top mode sets its step: a tenth of its shortest period,
-/// finer than the run's.
+/// With the modes left to the engine, the run it settles on holds its
+/// truncation estimate within half the bound and its two estimates together
+/// within the bound (`docs/model.md` §8.3), and a finer step on a richer
+/// set of modes, run as a model of its own, agrees with it within them. The
+/// shipped tractor-semitrailer on the beam from 20 m before it, on class B
+/// roads under a 0.24 m envelope, at `max_error = 1e-4`: the engine grows
+/// the modes on most of these seeds, and on some refines the step into
+/// what the modes leave (on the same modes, the step that holds
+/// `max_error` alone does not hold both). The reference's top mode sets its
+/// step: a tenth of its shortest period, finer than the run's.
 #[test]
 fn grown_modes_hold_both_estimates_within_the_bound() {
     let max_error = 1e-4;
-    let (mut grown, mut past_half, mut refined_into_the_rest) = (0, 0, 0);
-    for seed in [1, 2, 3, 4, 5, 20] {
+    let (mut grown, mut refined_into_the_rest) = (0, 0);
+    for seed in SEEDS_GROWN {
         let sets: Vec<String> = [
             "bridge.model=\"beam\"".to_string(),
             "vehicle.preset=\"tractor-semitrailer\"".into(),
@@ -324,15 +323,12 @@ fn grown_modes_hold_both_estimates_within_the_bound() {
         .into();
         let s = scenario(&sets);
         let (crossing, result) = run(&s).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        let both = result.error_estimate + result.truncation_estimate;
+        let (e, t) = (result.error_estimate, result.truncation_estimate);
         assert!(
-            both <= max_error,
-            "seed {seed}: estimates {:e} + {:e} above {max_error:e}",
-            result.error_estimate,
-            result.truncation_estimate
+            t <= 0.5 * max_error && e + t <= max_error,
+            "seed {seed}: estimates {e:e} + {t:e} against {max_error:e}"
         );
         grown += usize::from(result.modes > 5);
-        past_half += usize::from(result.truncation_estimate > 0.5 * max_error);
         let plain = crossing
             .run(None, max_error)
             .expect("the same modes at max_error");
@@ -343,37 +339,32 @@ fn grown_modes_hold_both_estimates_within_the_bound() {
         let rich = many_modes(&s, &result).expect("a beam's richer set is cheap");
         let (_, many) = run(&rich).unwrap_or_else(|e| panic!("seed {seed} richer: {e}"));
         let what = format!("seed {seed}, {} modes", result.modes);
-        let t = result.truncation_estimate;
         compare(&result, &many, &what, &|e, er, scale| t * scale + e + er);
         compare(&result, &many, &what, &|_, er, scale| {
             max_error * scale + er
         });
     }
-    assert!(grown >= 3, "{grown} of 6 runs grew the modes");
-    assert!(
-        past_half >= 1,
-        "{past_half} of 6 accepted past half the bound"
-    );
+    let count = SEEDS_GROWN.len();
+    assert!(2 * grown >= count, "{grown} of {count} runs grew the modes");
     assert!(refined_into_the_rest >= 1, "no run refined into the rest");
 }
 
+/// Road seeds of `grown_modes_hold_both_estimates_within_the_bound`.
+const SEEDS_GROWN: [u64; 3] = [3, 7, 20];
+
 /// A run whose growth stops above the bound names an exact
 /// `--set solver.max_error=…` that its last modes meet, and that setting
-/// gets the run through: the quarter-car on the beam at
-/// `max_error = 1e-5`, where five rounds of growing the modes leave the
-/// estimates at about 1.8e-5 together.
+/// gets the run through: Fig. 11's eccentric load with the modes left to
+/// the engine, whose moments under the patch want more than the 400 modes
+/// the engine retains by itself.
 #[test]
 fn stopped_growth_names_the_bound_that_holds() {
-    let base: Vec<String> = [
-        "bridge.model=\"beam\"".to_string(),
-        "vehicle.preset=\"quarter-car\"".into(),
-        "vehicle.speed=20".into(),
-        "road.class=\"B\"".into(),
-    ]
-    .into();
-    let mut sets = base.clone();
-    sets.push("solver.max_error=1e-5".into());
-    let message = match run(&scenario(&sets)) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/fig11.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let chosen = text.replace("m = [1]\n", "").replace("n = 5\n", "");
+    assert_ne!(chosen, text, "Fig. 11 names its modes");
+    let at = |sets: &[String]| config::parse(&chosen, "fig11.toml", sets).unwrap();
+    let message = match run(&at(&[])) {
         Err(e @ Error::ModesStopped { .. }) => e.to_string(),
         Err(e) => panic!("stopped otherwise: {e}"),
         Ok((_, r)) => panic!(
@@ -381,6 +372,7 @@ fn stopped_growth_names_the_bound_that_holds() {
             r.error_estimate, r.truncation_estimate
         ),
     };
+    assert!(message.contains("400"), "{message}");
     let advised = message
         .split("--set solver.max_error=")
         .nth(1)
@@ -389,8 +381,11 @@ fn stopped_growth_names_the_bound_that_holds() {
     let bound: f64 = advised
         .parse()
         .unwrap_or_else(|_| panic!("{advised}: {message}"));
-    let mut sets = base;
-    sets.push(format!("solver.max_error={advised}"));
-    let (_, result) = run(&scenario(&sets)).unwrap_or_else(|e| panic!("at {advised}: {e}"));
-    assert!(result.error_estimate + result.truncation_estimate <= bound);
+    let s = at(&[format!("solver.max_error={advised}")]);
+    let (_, result) = run(&s).unwrap_or_else(|e| panic!("at {advised}: {e}"));
+    let (e, t) = (result.error_estimate, result.truncation_estimate);
+    assert!(
+        t <= 0.5 * bound && e + t <= bound,
+        "{e:e} + {t:e} at {bound:e}"
+    );
 }

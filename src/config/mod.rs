@@ -160,8 +160,9 @@ pub struct SolverConfig {
     pub modes_per_harmonic: u32,
     /// Whether `m` or `n` was given: the user chose the modes, and a
     /// truncation estimate above `max_error` is only warned of. Otherwise
-    /// the engine grows the set from the defaults until the truncation and
-    /// integration estimates together are within `max_error`.
+    /// the engine grows the set from the defaults until the truncation
+    /// estimate is within `max_error / 2`, and with the integration
+    /// estimate within `max_error`.
     pub modes_given: bool,
     /// `series_tolerance`: target of the static influence series, relative
     /// to each influence line's scale (default `1e-10`).

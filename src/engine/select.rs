@@ -1,27 +1,30 @@
 //! Choosing the modes when the user has not: with neither `solver.m` nor
 //! `solver.n` given, the engine starts from the paper's set (the first
 //! harmonic's five modes; the beam's first five) and grows it until the
-//! run's two estimates together are within `solver.max_error`,
+//! truncation estimate ([`super::truncation`]) is within half of
+//! `solver.max_error`, and the run's two estimates together are within it,
 //!
-//! `ε_step + ε_modes <= max_error`,
+//! `ε_modes <= max_error/2`,  `ε_step + ε_modes <= max_error`,
 //!
 //! the integration estimate ([`super::estimate`]) and the truncation
-//! estimate ([`super::truncation`]) on the same scales, so that a finer step
-//! and more modes together move no peak further than the bound. Once
-//! `ε_modes` is within half the bound the modes are enough, and what is left
-//! of it goes to the step: a run whose `ε_step` exceeds the rest is rerun
-//! with the step refined into it.
+//! estimate on the same scales, so that a finer step and more modes
+//! together move no peak further than the bound. A run whose modes are
+//! enough but whose `ε_step` exceeds what they leave is rerun with the step
+//! refined into the rest.
 //!
 //! Each round runs the crossing, ranks the probed modes by their
 //! importance (the largest share of a scale each moves on its own), and
 //! retains all but the least important, whose importances together stay
-//! below a quarter of the bound, divided by how many times the probed
-//! change exceeds their sum where the coupled pass amplifies it: the rest
-//! of the estimate's budget is for the modes beyond the probe and the
-//! first-order coupling. A mode whose
-//! patch straddles one of its nodal lines under a sprung wheel cannot be
-//! retained ([`super::crossing`]'s reciprocity), nor can more modes than
-//! [`MAX_MODES`]; growth stops after [`MAX_ROUNDS`] rounds.
+//! below the target (half the bound) over the estimate's [`SAFETY`] factor,
+//! and over how many times the probed change exceeds the importances' sum
+//! where the coupled pass amplifies it: to first order the next round's
+//! estimate is that factor times what is left out, plus the modes beyond
+//! the probe. (Half that budget took 39% more CPU over 40 road seeds of the
+//! shipped tractor on class B, half again as much stopped 3 of them at
+//! [`MAX_ROUNDS`].) A mode whose patch straddles one of its nodal lines
+//! under a sprung wheel cannot be retained ([`super::crossing`]'s
+//! reciprocity), nor can more modes than [`MAX_MODES`]; growth stops after
+//! [`MAX_ROUNDS`] rounds.
 
 use super::crossing::Crossing;
 use super::plan::round_up;
@@ -54,10 +57,10 @@ pub fn run(
         if scenario.solver.modes_given {
             return Ok((crossing, run));
         }
-        if !within(&run, max_error) && run.truncation <= target {
+        if run.truncation <= target && !within(&run, max_error) {
             run = refined_into(&crossing, &run, record, max_error)?;
         }
-        if within(&run, max_error) {
+        if run.truncation <= target && within(&run, max_error) {
             return Ok((crossing, run));
         }
         let stopped = |reason: String| Error::ModesStopped {
@@ -87,7 +90,8 @@ fn within(run: &CrossingRun, max_error: f64) -> bool {
 /// `run` rerun with its step refined until its integration estimate fits
 /// in what its truncation estimate leaves of `max_error` (at least half of
 /// it); a cost limit is reported against the whole bound. The refined run's
-/// own truncation estimate may differ a little: the caller judges it again.
+/// own truncation estimate may differ a little: the caller judges it again,
+/// and grows the modes if it no longer holds.
 fn refined_into(
     crossing: &Crossing,
     run: &CrossingRun,
@@ -153,13 +157,14 @@ fn advice(crossing: &Crossing, run: &CrossingRun) -> String {
 /// The probe's importances are each mode's first-order move on its own,
 /// before the vehicle answers it. Where the estimate exceeds their sum, the
 /// coupled pass has amplified them (a wheel's hop near resonance: the
-/// tractor on the beam at `max_error = 1e-4` moved its axle forces 20 times
-/// the sum), and the modes left out stay within the budget so amplified.
+/// tractor on the beam with 11 modes, road seed 15, moved its axle forces
+/// 20 times the sum), and the modes left out stay within the budget so
+/// amplified.
 fn grow(crossing: &Crossing, run: &CrossingRun, target: f64) -> Result<Vec<ModeId>, String> {
     let probe = &crossing.deck.probe;
     let mut ranked: Vec<(usize, f64)> = run.probe_importance.iter().copied().enumerate().collect();
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let budget = 0.5 * target / amplification(run);
+    let budget = target / (SAFETY * amplification(run));
     let (mut left_out, mut added, mut refused) = (0.0, Vec::new(), 0);
     for (j, importance) in ranked {
         if left_out + importance <= budget {
