@@ -330,7 +330,8 @@ else. Peaks are found on the continuous solution; each has its integration
 error, estimated against a more accurate companion pass. With neither
 solver.m nor solver.n given, the engine also picks the modes, until the
 modal truncation_estimate is within max_error/2, and with the integration
-estimate within max_error.
+estimate within max_error, over at most 6 runs; on a terminal each run that
+grows them prints a line on stderr.
 solver.integrator = \"exponential\" advances every mode and the vehicle
 exactly for a cubic-Hermite interface instead, with steps set by the vehicle
 and the road, not the highest mode (its solver.step is a fraction of

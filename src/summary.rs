@@ -436,8 +436,20 @@ pub fn summarise(
     scenario: &crate::config::Scenario,
     record: Option<usize>,
 ) -> Result<(Summary, Vec<crate::engine::VehicleSample>), crate::Error> {
+    summarise_reporting(crossing, scenario, record, &mut |_| {})
+}
+
+/// [`summarise`], calling `report` after each run whose modes the engine
+/// grows ([`crate::engine::select::run_reporting`]).
+pub fn summarise_reporting(
+    crossing: &Crossing,
+    scenario: &crate::config::Scenario,
+    record: Option<usize>,
+    report: &mut dyn FnMut(&crate::engine::select::Round),
+) -> Result<(Summary, Vec<crate::engine::VehicleSample>), crate::Error> {
     let max_error = scenario.solver.max_error;
-    let (crossing, mut run) = crate::engine::select::run(crossing.clone(), scenario, record)?;
+    let (crossing, mut run) =
+        crate::engine::select::run_reporting(crossing.clone(), scenario, record, report)?;
     let crossing = &crossing;
     let context = Context {
         title: scenario.title.clone(),

@@ -322,11 +322,33 @@ fn grown_modes_hold_both_estimates_within_the_bound() {
         ]
         .into();
         let s = scenario(&sets);
-        let (crossing, result) = run(&s).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let mut rounds = Vec::new();
+        let first = setup::crossing(&s).unwrap();
+        let (crossing, settled) =
+            select::run_reporting(first, &s, None, &mut |round| rounds.push(*round))
+                .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let result = Summary::new(&crossing, &settled, context(&s, settled.truncation));
         let (e, t) = (result.error_estimate, result.truncation_estimate);
         assert!(
             t <= 0.5 * max_error && e + t <= max_error,
             "seed {seed}: estimates {e:e} + {t:e} against {max_error:e}"
+        );
+        // One report per run whose modes grew, each above its bound, on
+        // fewer modes than the next.
+        let mut modes_before = 0;
+        for (k, round) in rounds.iter().enumerate() {
+            assert_eq!(round.run, k + 1);
+            assert!(round.modes > modes_before);
+            assert!(
+                round.truncation > round.target || round.truncation + round.integration > max_error
+            );
+            modes_before = round.modes;
+        }
+        assert!(result.modes > modes_before);
+        assert_eq!(
+            rounds.is_empty(),
+            result.modes == 5,
+            "seed {seed}: {rounds:?}"
         );
         grown += usize::from(result.modes > 5);
         let plain = crossing

@@ -4,12 +4,13 @@
 use crate::Error;
 use crate::cli::RunArgs;
 use crate::config::{self, Scenario, display_number};
+use crate::engine::select::Round;
 use crate::engine::{Crossing, VehicleSample, setup};
 use crate::output::Transaction;
 use crate::output::mcap::write_run;
-use crate::summary::{Summary, summarise};
+use crate::summary::{Summary, summarise_reporting};
 use std::collections::BTreeMap;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 
 /// One crossing: the model, its peaks and, when recorded, its time
 /// histories.
@@ -27,13 +28,27 @@ pub struct RunOutcome {
 pub fn compute(scenario: &Scenario, record: bool) -> Result<RunOutcome, Error> {
     let crossing = setup::crossing(scenario)?;
     let record = record.then_some(scenario.output.max_samples);
-    let (summary, samples) = summarise(&crossing, scenario, record)?;
+    let terminal = std::io::stderr().is_terminal();
+    let (summary, samples) = summarise_reporting(&crossing, scenario, record, &mut |round| {
+        if terminal {
+            eprintln!("{}", growing(round));
+        }
+    })?;
     warn(&summary);
     Ok(RunOutcome {
         crossing,
         summary,
         samples,
     })
+}
+
+/// The progress line of a run whose modes the engine grows, for a terminal.
+fn growing(round: &Round) -> String {
+    format!(
+        "choosing the modes: run {} on {} modes has a truncation estimate of {:.1e} (target \
+         {:.1e}, integration estimate {:.1e}); running again on more",
+        round.run, round.modes, round.truncation, round.target, round.integration
+    )
 }
 
 /// The warnings a run prints on stderr: null factors, lost contact and a

@@ -20,11 +20,11 @@
 //! where the coupled pass amplifies it: to first order the next round's
 //! estimate is that factor times what is left out, plus the modes beyond
 //! the probe. (Half that budget took 39% more CPU over 40 road seeds of the
-//! shipped tractor on class B, half again as much stopped 3 of them at
-//! [`MAX_ROUNDS`].) A mode whose patch straddles one of its nodal lines
+//! shipped tractor on class B; half again as much stopped 3 of them within
+//! 5 runs.) A mode whose patch straddles one of its nodal lines
 //! under a sprung wheel cannot be retained ([`super::crossing`]'s
 //! reciprocity), nor can more modes than [`MAX_MODES`]; growth stops after
-//! [`MAX_ROUNDS`] rounds.
+//! [`MAX_ROUNDS`] runs.
 
 use super::crossing::Crossing;
 use super::plan::round_up;
@@ -35,20 +35,47 @@ use crate::bridge::ModeId;
 use crate::config::Scenario;
 use std::sync::Arc;
 
-/// The most rounds of growing the modes.
-pub const MAX_ROUNDS: usize = 5;
+/// The most runs choosing the modes: the sixth took the last 2 of 200 road
+/// seeds of the shipped tractor on class B within the bound (about 54 s
+/// each), and each run costs some 3 times the one before.
+pub const MAX_ROUNDS: usize = 6;
 /// The most modes the engine retains by itself.
 pub const MAX_MODES: usize = 400;
 /// Opposite signs of a mode's patch average and lane value below this share
 /// of the largest product are rounding (as the crossing's own guard).
 const RECIPROCITY_ROUNDING: f64 = 1e-9;
 
+/// A run that did not hold its modes, reported before the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Round {
+    /// Which run it was, from 1.
+    pub run: usize,
+    /// Its modes.
+    pub modes: usize,
+    /// Its truncation estimate.
+    pub truncation: f64,
+    /// Its integration estimate.
+    pub integration: f64,
+    /// The truncation estimate's target, `max_error/2`.
+    pub target: f64,
+}
+
 /// Runs `crossing`, growing its modes when the scenario leaves them to the
 /// engine, recording at most `record` samples of the final run.
 pub fn run(
+    crossing: Crossing,
+    scenario: &Scenario,
+    record: Option<usize>,
+) -> Result<(Crossing, CrossingRun), Error> {
+    run_reporting(crossing, scenario, record, &mut |_| {})
+}
+
+/// [`run`], calling `report` after each run whose modes are grown.
+pub fn run_reporting(
     mut crossing: Crossing,
     scenario: &Scenario,
     record: Option<usize>,
+    report: &mut dyn FnMut(&Round),
 ) -> Result<(Crossing, CrossingRun), Error> {
     let max_error = scenario.solver.max_error;
     let target = 0.5 * max_error;
@@ -73,9 +100,16 @@ pub fn run(
             advice: advice(&crossing, &run),
         };
         if round + 1 >= MAX_ROUNDS {
-            return Err(stopped(format!("{MAX_ROUNDS} rounds of growing the modes")));
+            return Err(stopped(format!("the limit of {MAX_ROUNDS} runs")));
         }
         let ids = grow(&crossing, &run, target).map_err(stopped)?;
+        report(&Round {
+            run: round + 1,
+            modes: crossing.deck.retained_ids().len(),
+            truncation: run.truncation,
+            integration: run.estimate.relative,
+            target,
+        });
         crossing = crossing.with_modes(scenario, &ids)?;
     }
     unreachable!("the loop returns")
