@@ -411,3 +411,32 @@ fn stopped_growth_names_the_bound_that_holds() {
         "{e:e} + {t:e} at {bound:e}"
     );
 }
+
+/// A user's `solver.step` is honoured while the engine chooses the modes:
+/// its estimate is judged against `max_error` alone, and the step is not
+/// refined into what the modes leave (`docs/model.md` §8.3). Road seed 20
+/// of `grown_modes_hold_both_estimates_within_the_bound`, at its first
+/// step, where the engine's own run refines.
+#[test]
+fn a_given_step_is_honoured_while_the_engine_chooses_the_modes() {
+    let max_error = 1e-4;
+    let sets: Vec<String> = [
+        "bridge.model=\"beam\"".to_string(),
+        "vehicle.preset=\"tractor-semitrailer\"".into(),
+        "vehicle.speed=20".into(),
+        "vehicle.start=-20".into(),
+        "road.class=\"B\"".into(),
+        "road.envelope=0.24".into(),
+        "road.seed=20".into(),
+        format!("solver.max_error={max_error}"),
+    ]
+    .into();
+    let (_, chosen) = run(&scenario(&sets)).unwrap();
+    assert!(chosen.refinements > 0, "the engine's own run refines");
+    let mut given = sets.clone();
+    given.push("solver.step=0.1".into());
+    let (_, result) = run(&scenario(&given)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((result.step, result.refinements), (Some(0.1), 0));
+    assert!(result.error_estimate <= max_error);
+    assert!(result.truncation_estimate <= 0.5 * max_error);
+}

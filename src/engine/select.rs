@@ -10,7 +10,8 @@
 //! estimate on the same scales, so that a finer step and more modes
 //! together move no peak further than the bound. A run whose modes are
 //! enough but whose `ε_step` exceeds what they leave is rerun with the step
-//! refined into the rest.
+//! refined into the rest; a user's `solver.step` or `solver.tolerance` is
+//! honoured instead, its `ε_step` judged against the bound alone.
 //!
 //! Each round runs the crossing, ranks the probed modes by their
 //! importance (the largest share of a scale each moves on its own), and
@@ -32,7 +33,7 @@ use super::run::CrossingRun;
 use super::truncation::{SAFETY, probe_modes};
 use crate::Error;
 use crate::bridge::ModeId;
-use crate::config::Scenario;
+use crate::config::{Integration, Scenario};
 use std::sync::Arc;
 
 /// The most runs choosing the modes: the sixth took the last 2 of 200 road
@@ -84,10 +85,13 @@ pub fn run_reporting(
         if scenario.solver.modes_given {
             return Ok((crossing, run));
         }
-        if run.truncation <= target && !within(&run, max_error) {
+        // A user's step or tolerance is honoured, its estimate judged
+        // against the bound alone; the engine's own is refined into the rest.
+        let engine_steps = matches!(crossing.plan.integration, Integration::Auto);
+        if engine_steps && run.truncation <= target && !within(&run, max_error) {
             run = refined_into(&crossing, &run, record, max_error)?;
         }
-        if run.truncation <= target && within(&run, max_error) {
+        if run.truncation <= target && (within(&run, max_error) || !engine_steps) {
             return Ok((crossing, run));
         }
         let stopped = |reason: String| Error::ModesStopped {
