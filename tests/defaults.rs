@@ -310,18 +310,7 @@ fn grown_modes_hold_both_estimates_within_the_bound() {
     let max_error = 1e-4;
     let (mut grown, mut refined_into_the_rest) = (0, 0);
     for seed in SEEDS_GROWN {
-        let sets: Vec<String> = [
-            "bridge.model=\"beam\"".to_string(),
-            "vehicle.preset=\"tractor-semitrailer\"".into(),
-            "vehicle.speed=20".into(),
-            "vehicle.start=-20".into(),
-            "road.class=\"B\"".into(),
-            "road.envelope=0.24".into(),
-            format!("road.seed={seed}"),
-            format!("solver.max_error={max_error}"),
-        ]
-        .into();
-        let s = scenario(&sets);
+        let s = scenario(&beam_tractor(seed, max_error));
         let mut rounds = Vec::new();
         let first = setup::crossing(&s).unwrap();
         let (crossing, settled) =
@@ -369,6 +358,23 @@ fn grown_modes_hold_both_estimates_within_the_bound() {
     let count = SEEDS_GROWN.len();
     assert!(2 * grown >= count, "{grown} of {count} runs grew the modes");
     assert!(refined_into_the_rest >= 1, "no run refined into the rest");
+}
+
+/// The shipped tractor-semitrailer on the beam at 20 m/s from 20 m before
+/// it, on class B road `seed` under a 0.24 m envelope, at `max_error`, the
+/// modes left to the engine.
+fn beam_tractor(seed: u64, max_error: f64) -> Vec<String> {
+    [
+        "bridge.model=\"beam\"".to_string(),
+        "vehicle.preset=\"tractor-semitrailer\"".into(),
+        "vehicle.speed=20".into(),
+        "vehicle.start=-20".into(),
+        "road.class=\"B\"".into(),
+        "road.envelope=0.24".into(),
+        format!("road.seed={seed}"),
+        format!("solver.max_error={max_error}"),
+    ]
+    .into()
 }
 
 /// Road seeds of `grown_modes_hold_both_estimates_within_the_bound`.
@@ -420,17 +426,7 @@ fn stopped_growth_names_the_bound_that_holds() {
 #[test]
 fn a_given_step_is_honoured_while_the_engine_chooses_the_modes() {
     let max_error = 1e-4;
-    let sets: Vec<String> = [
-        "bridge.model=\"beam\"".to_string(),
-        "vehicle.preset=\"tractor-semitrailer\"".into(),
-        "vehicle.speed=20".into(),
-        "vehicle.start=-20".into(),
-        "road.class=\"B\"".into(),
-        "road.envelope=0.24".into(),
-        "road.seed=20".into(),
-        format!("solver.max_error={max_error}"),
-    ]
-    .into();
+    let sets = beam_tractor(20, max_error);
     let (_, chosen) = run(&scenario(&sets)).unwrap();
     assert!(chosen.refinements > 0, "the engine's own run refines");
     let mut given = sets.clone();
