@@ -44,15 +44,16 @@ const CONFIG_KEYS: &str = "Config keys (TOML; any consistent units, the paper's 
            run's MCAP (default 20000, 1 to 10000000)
   [solver] m: harmonics (1 to 500) and n: modes per harmonic (1 to 200);
            give neither and the engine picks modes until truncation_estimate
-           is within max_error/2, and with error_estimate within max_error
-           (from [1] and 5); give either (the other
-           defaults to [1] or 5) and they are the model, with a warning when
-           truncation_estimate exceeds max_error; series_tolerance (default
-           1e-10, (0, 1e-3]); step: RKN4 step as a fraction of the shortest
-           period of bridge, vehicle and load passage ((0, 1]; refused when
-           h·omega exceeds 1 for the coupled system); or tolerance for the
-           adaptive RKN6(4) pair (Dormand-Prince 5(4) when something is
-           damped; [1e-14, 1e-2]; a --set of either replaces the other);
+           is within max_error/2 (and, at the engine's own step, with
+           error_estimate within max_error; from [1] and 5); give either
+           (the other defaults to [1] or 5) and they are the model, with a
+           warning when truncation_estimate exceeds max_error;
+           series_tolerance (default 1e-10, (0, 1e-3]); step: RKN4 step as
+           a fraction of the shortest period of bridge, vehicle and load
+           passage ((0, 1]; refused when h·omega exceeds 1 for the coupled
+           system); or tolerance for the adaptive RKN6(4) pair
+           (Dormand-Prince 5(4) when something is damped; [1e-14, 1e-2]; a
+           --set of either replaces the other);
            give neither (the default) and the engine starts at step 0.1 and
            halves it until every estimate is within max_error; max_error:
            the largest relative error estimate a run may report, on each
@@ -329,9 +330,9 @@ makes unstable, exits 3 with the exact --set to try, and prints nothing
 else. Peaks are found on the continuous solution; each has its integration
 error, estimated against a more accurate companion pass. With neither
 solver.m nor solver.n given, the engine also picks the modes, until the
-modal truncation_estimate is within max_error/2, and with the integration
-estimate within max_error, over at most 6 runs; on a terminal each run that
-grows them prints a line on stderr.
+modal truncation_estimate is within max_error/2 and, where the engine
+chooses the step too, the two estimates together within max_error, over at
+most 6 runs; on a terminal each run that grows them prints a line on stderr.
 solver.integrator = \"exponential\" advances every mode and the vehicle
 exactly for a cubic-Hermite interface instead, with steps set by the vehicle
 and the road, not the highest mode (its solver.step is a fraction of

@@ -161,8 +161,8 @@ pub struct SolverConfig {
     /// Whether `m` or `n` was given: the user chose the modes, and a
     /// truncation estimate above `max_error` is only warned of. Otherwise
     /// the engine grows the set from the defaults until the truncation
-    /// estimate is within `max_error / 2`, and with the integration
-    /// estimate within `max_error`.
+    /// estimate is within `max_error / 2` (and, at the engine's own step,
+    /// with the integration estimate within `max_error`).
     pub modes_given: bool,
     /// `series_tolerance`: target of the static influence series, relative
     /// to each influence line's scale (default `1e-10`).
