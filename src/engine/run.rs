@@ -106,7 +106,35 @@ impl Crossing {
 
     /// At a fixed step: the user's, or the engine's, refined by halving.
     fn run_fixed(&self, record: Option<usize>, max_error: f64) -> Result<CrossingRun, Error> {
-        let mut step = self.plan.first_step()?;
+        self.run_fixed_from(record, max_error, (self.plan.first_step()?, 0))
+    }
+
+    /// [`Self::run`] held to a tighter `max_error` than `earlier`, a run of
+    /// this crossing at the engine's own step: its refinement resumes from
+    /// `earlier`'s step, as the steps before it failed the looser bound
+    /// already.
+    pub fn refined_from(
+        &self,
+        earlier: &CrossingRun,
+        record: Option<usize>,
+        max_error: f64,
+    ) -> Result<CrossingRun, Error> {
+        let at = &earlier.discretisation;
+        match (self.plan.integration, at.step) {
+            (Integration::Auto, Some(step)) => {
+                self.run_fixed_from(record, max_error, (step, at.refinements))
+            }
+            _ => self.run(record, max_error),
+        }
+    }
+
+    /// [`Self::run_fixed`] from `step`, reached after `refinements` halvings.
+    fn run_fixed_from(
+        &self,
+        record: Option<usize>,
+        max_error: f64,
+        (mut step, mut refinements): (f64, usize),
+    ) -> Result<CrossingRun, Error> {
         let given = matches!(self.plan.integration, Integration::Fixed { .. });
         if let Err(limit) = self.plan.cost_of(step) {
             let (key, value) = match self.plan.integration {
@@ -120,7 +148,6 @@ impl Crossing {
         }
         let mut run = self.pass(self.plan.fixed(step), record)?;
         let mut companion = self.pass(self.plan.companion(step), None)?;
-        let mut refinements = 0;
         loop {
             let estimate = Estimate::new(self, &run, &companion, self.plan.resolution());
             let holds = estimate.holds(max_error);

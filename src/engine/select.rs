@@ -137,7 +137,7 @@ fn refined_into(
     max_error: f64,
 ) -> Result<CrossingRun, Error> {
     crossing
-        .run(record, max_error - run.truncation)
+        .refined_from(run, record, max_error - run.truncation)
         .map_err(|e| match e {
             Error::RefinementStopped {
                 what,
